@@ -1,0 +1,109 @@
+cmake_minimum_required(VERSION 3.20)
+project(tse3gnc VERSION 0.1.0 DESCRIPTION "GNC of a rigid spacecraft on SE(3)/TSE(3) near small bodies" LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------------------------------------
+# The header-only library: tse3gnc::tse3gnc (headers + Eigen 3.4).
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+
+add_library(tse3gnc INTERFACE)
+add_library(tse3gnc::tse3gnc ALIAS tse3gnc)
+target_include_directories(tse3gnc INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+                                             $<INSTALL_INTERFACE:include>)
+target_link_libraries(tse3gnc INTERFACE Eigen3::Eigen)
+target_compile_features(tse3gnc INTERFACE cxx_std_17)
+
+if(NOT DEFINED PROJECT_IS_TOP_LEVEL)
+  string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" PROJECT_IS_TOP_LEVEL)
+endif()
+
+option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${PROJECT_IS_TOP_LEVEL})
+option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(TSE3GNC_BUILD_PYTHON "Build the pybind11 module tse3gnc._core" OFF)
+option(TSE3GNC_INSTALL "Install the headers and the CMake package" ${PROJECT_IS_TOP_LEVEL})
+option(TSE3GNC_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warning flags for our own targets only (never pushed onto users of the INTERFACE target).
+add_library(tse3gnc_warnings INTERFACE)
+target_compile_options(tse3gnc_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+if(TSE3GNC_SANITIZE)
+  target_compile_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                                    -fno-omit-frame-pointer)
+  target_link_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---------------------------------------------------------------------------------------------------------
+if(TSE3GNC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB TSE3GNC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
+  foreach(src IN LISTS TSE3GNC_TEST_SOURCES)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
+    target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
+
+  # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project.
+  if(TSE3GNC_INSTALL AND NOT TSE3GNC_SANITIZE)
+    set(_stage ${CMAKE_BINARY_DIR}/stage)
+    add_test(NAME embed.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${_stage})
+    set_tests_properties(embed.install PROPERTIES FIXTURES_SETUP staged)
+    add_test(NAME embed.example
+             COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cpp/examples
+                     ${CMAKE_BINARY_DIR}/example --build-generator ${CMAKE_GENERATOR}
+                     --build-options -DCMAKE_PREFIX_PATH=${_stage} -DCMAKE_BUILD_TYPE=Release
+                     --test-command hover_demo)
+    set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------------------
+if(TSE3GNC_BUILD_BENCH)
+  file(GLOB TSE3GNC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench/bench_*.cpp)
+  foreach(src IN LISTS TSE3GNC_BENCH_SOURCES)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench)
+    target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
+    target_compile_options(${name} PRIVATE -O3 -march=native)
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------------------------------------------------
+if(TSE3GNC_BUILD_PYTHON OR SKBUILD)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB TSE3GNC_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+  pybind11_add_module(_core ${TSE3GNC_BINDING_SOURCES})
+  target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
+  target_link_libraries(_core PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
+  target_compile_options(_core PRIVATE -O3)
+  if(SKBUILD)
+    install(TARGETS _core LIBRARY DESTINATION tse3gnc)
+  else()
+    # Developer builds: the module lands in <build>/python/tse3gnc; set TSE3GNC_CORE_DIR to that folder.
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/tse3gnc)
+  endif()
+endif()
+
+# ---------------------------------------------------------------------------------------------------------
+if(TSE3GNC_INSTALL AND NOT SKBUILD)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY cpp/include/tse3gnc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS tse3gnc EXPORT tse3gncTargets)
+  install(EXPORT tse3gncTargets NAMESPACE tse3gnc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
+  configure_package_config_file(cmake/tse3gncConfig.cmake.in ${CMAKE_BINARY_DIR}/tse3gncConfig.cmake
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
+  # Header-only: the version file is architecture independent.
+  write_basic_package_version_file(${CMAKE_BINARY_DIR}/tse3gncConfigVersion.cmake COMPATIBILITY SameMinorVersion
+                                   ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_BINARY_DIR}/tse3gncConfig.cmake ${CMAKE_BINARY_DIR}/tse3gncConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
+endif()

@@ -1,0 +1,12 @@
+// One binding function per area, each defined in its own source file (bindings/<area>.cpp).
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace tse3gnc {
+void bind_lie(pybind11::module_ m);       // bindings/lie.cpp
+void bind_dynamics(pybind11::module_ m);  // bindings/dynamics.cpp (gravity fields, wrench, integrators)
+void bind_filter(pybind11::module_ m);    // bindings/filter.cpp
+void bind_control(pybind11::module_ m);   // bindings/control.cpp (controller and guidance)
+void bind_sim(pybind11::module_ m);       // bindings/sim.cpp
+}  // namespace tse3gnc

@@ -1,0 +1,13 @@
+// The compiled core of the Python package: tse3gnc._core, one submodule per area.
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "tse3gnc compiled core (C++/Eigen). Use the tse3gnc package, not this module directly.";
+  tse3gnc::bind_lie(m.def_submodule("lie", "SO(3)/SE(3) Lie-group operations (DESIGN section 3)"));
+  tse3gnc::bind_dynamics(m.def_submodule("dynamics", "Gravity fields, rigid-body dynamics and integrators"));
+  tse3gnc::bind_filter(m.def_submodule("filter", "Unscented Kalman filter on TSE(3)"));
+  tse3gnc::bind_control(m.def_submodule("control", "Geometric tracking control and guidance"));
+  tse3gnc::bind_sim(m.def_submodule("sim", "Closed-loop simulation"));
+}

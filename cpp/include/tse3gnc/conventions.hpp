@@ -1,0 +1,59 @@
+// tse3gnc conventions, in one place (DESIGN.md section 2).
+//
+// Units: SI everywhere (m, s, kg, rad, N, N m, m^3/s^2).
+// Frames: N  small-body inertial frame (origin at the body's centre of mass, equal to B at t = 0);
+//         B  small-body-fixed principal-axis frame (x longest axis, z shortest), spinning about z;
+//         S  spacecraft body frame (principal axes of J).
+// Pose g = (R, r): R maps S components to N components (v_N = R v_S); r is the position in N.
+// Ordering: [rotation; translation] for tangent vectors xi = [Theta; rho], twists V = [omega; v] (both in S),
+//           wrenches u = [M; F] (in S), inertia I = blockdiag(J, m I3).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace tse3gnc {
+
+template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S> using Vec6 = Eigen::Matrix<S, 6, 1>;
+template <class S> using Mat3 = Eigen::Matrix<S, 3, 3>;
+template <class S> using Mat4 = Eigen::Matrix<S, 4, 4>;
+template <class S> using Mat6 = Eigen::Matrix<S, 6, 6>;
+
+/// Outcome of a step function: step functions never throw, they report (DESIGN section 6).
+enum class Status : std::uint8_t {
+  ok = 0,
+  repaired,          ///< a covariance was not positive definite and has been repaired
+  rejected,          ///< the step was rejected; the previous state is kept
+  non_finite_input,  ///< an input held NaN or Inf; the previous state is kept
+  gated,             ///< a measurement failed the chi-square gate and was not used
+  inside_body,       ///< a gravity field was evaluated inside its domain of validity
+  not_converged,     ///< an implicit solve hit its iteration bound
+  invalid_argument,  ///< a parameter is out of range (e.g. dt <= 0)
+};
+
+inline const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::repaired: return "repaired";
+    case Status::rejected: return "rejected";
+    case Status::non_finite_input: return "non_finite_input";
+    case Status::gated: return "gated";
+    case Status::inside_body: return "inside_body";
+    case Status::not_converged: return "not_converged";
+    case Status::invalid_argument: return "invalid_argument";
+  }
+  return "unknown";
+}
+
+namespace tol {
+// Small-angle switch points, one per coefficient family. Below the switch a Taylor series in theta^2 is
+// used, with enough terms that its truncation error is below 1e-20 relative at the switch; above it the
+// closed form, whose cancellation error there is below 1e-15 relative (see lie/so3.hpp).
+inline constexpr double exp_series = 1e-4;      ///< sin(t)/t, (1-cos t)/t^2: no cancellation, series only near 0
+inline constexpr double jac_series = 0.5;       ///< (t - sin t)/t^3 and the SE(3) Q coefficients
+inline constexpr double jacinv_series = 0.5;    ///< (1 - (t/2)cot(t/2))/t^2
+inline constexpr double log_series = 1e-8;      ///< atan2(n, w)/n in the quaternion log
+}  // namespace tol
+
+}  // namespace tse3gnc

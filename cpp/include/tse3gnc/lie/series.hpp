@@ -1,0 +1,119 @@
+// Coefficient functions of the SO(3)/SE(3) closed forms, each with its own small-angle series.
+//
+// Every coefficient is a function of t^2 (t = rotation angle). Below its switch point (conventions.hpp,
+// tol::) a Horner polynomial in t^2 with long-double coefficients is used; its truncation error at the
+// switch is below 1e-20 relative, so the same code serves as an extended-precision reference when
+// instantiated with long double. Above the switch the closed form is used.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+#include "tse3gnc/conventions.hpp"
+
+namespace tse3gnc::lie_detail {
+
+constexpr long double factorial(int n) {
+  long double f = 1.0L;
+  for (int i = 2; i <= n; ++i) f *= static_cast<long double>(i);
+  return f;
+}
+
+/// Coefficients c_k = (-1)^k * num(k) / (2k + off)!, k = 0..N-1.
+template <std::size_t N, class F>
+struct AltSeries {
+  long double c[N]{};
+  constexpr AltSeries(int off, F num) {
+    for (std::size_t k = 0; k < N; ++k) {
+      const long double sign = (k % 2 == 0) ? 1.0L : -1.0L;
+      c[k] = sign * num(static_cast<int>(k)) / factorial(2 * static_cast<int>(k) + off);
+    }
+  }
+};
+
+template <class S, std::size_t N>
+inline S horner(S x, const long double (&c)[N]) noexcept {
+  S acc = static_cast<S>(c[N - 1]);
+  for (std::size_t k = N - 1; k-- > 0;) acc = acc * x + static_cast<S>(c[k]);
+  return acc;
+}
+
+constexpr long double one(int) { return 1.0L; }
+constexpr long double kplus1(int k) { return static_cast<long double>(k + 1); }
+
+// 12 terms: at t^2 = 0.25 the 13th term of the slowest series is below 1e-24 relative.
+inline constexpr AltSeries<12, long double (*)(int)> kSinc(1, one);    // sin t / t
+inline constexpr AltSeries<12, long double (*)(int)> kCosc(2, one);    // (1 - cos t)/t^2
+inline constexpr AltSeries<12, long double (*)(int)> kC1(3, one);      // (t - sin t)/t^3
+inline constexpr AltSeries<12, long double (*)(int)> kC2(4, one);      // (t^2 + 2 cos t - 2)/(2 t^4)
+inline constexpr AltSeries<12, long double (*)(int)> kC3(5, kplus1);   // (2t - 3 sin t + t cos t)/(2 t^5)
+
+// (1 - (t/2) cot(t/2)) / t^2 = sum_{n>=1} -(-1)^n B_2n t^(2n-2) / (2n)!, Bernoulli numbers B_2n.
+inline constexpr long double kDinv[12] = {
+    1.0L / 12.0L,
+    1.0L / 720.0L,
+    1.0L / 30240.0L,
+    1.0L / 1209600.0L,
+    (5.0L / 66.0L) / factorial(10),
+    (691.0L / 2730.0L) / factorial(12),
+    (7.0L / 6.0L) / factorial(14),
+    (3617.0L / 510.0L) / factorial(16),
+    (43867.0L / 798.0L) / factorial(18),
+    (174611.0L / 330.0L) / factorial(20),
+    (854513.0L / 138.0L) / factorial(22),
+    (236364091.0L / 2730.0L) / factorial(24),
+};
+
+/// sin t / t and (1 - cos t)/t^2 from t^2 (no cancellation in the closed forms; series only near 0).
+template <class S>
+inline void sinc_cosc(S t2, S& a, S& b) noexcept {
+  using std::sin;
+  using std::cos;
+  using std::sqrt;
+  if (t2 < static_cast<S>(tol::exp_series * tol::exp_series)) {
+    a = horner(t2, kSinc.c);
+    b = horner(t2, kCosc.c);
+  } else {
+    const S t = sqrt(t2);
+    const S h = t / 2;
+    const S sh = sin(h), ch = cos(h);
+    const S sinch = sh / h;
+    a = sinch * ch;          // sin t / t = sin(h) cos(h) / h
+    b = sinch * sinch / 2;   // (1 - cos t)/t^2 = 2 sin^2(h) / t^2
+  }
+}
+
+/// (t - sin t)/t^3.
+template <class S>
+inline S coeff_c1(S t2, S a) noexcept {
+  if (t2 < static_cast<S>(tol::jac_series * tol::jac_series)) return horner(t2, kC1.c);
+  return (1 - a) / t2;
+}
+
+/// (t^2 + 2 cos t - 2)/(2 t^4) = (1/2 - (1 - cos t)/t^2) / t^2.
+template <class S>
+inline S coeff_c2(S t2, S b) noexcept {
+  if (t2 < static_cast<S>(tol::jac_series * tol::jac_series)) return horner(t2, kC2.c);
+  return (S(0.5) - b) / t2;
+}
+
+/// (2t - 3 sin t + t cos t)/(2 t^5) = (3 c1 - b) / (2 t^2).
+template <class S>
+inline S coeff_c3(S t2, S b, S c1) noexcept {
+  if (t2 < static_cast<S>(tol::jac_series * tol::jac_series)) return horner(t2, kC3.c);
+  return (3 * c1 - b) / (2 * t2);
+}
+
+/// (1 - (t/2) cot(t/2)) / t^2, the K^2 coefficient of the inverse Jacobians.
+template <class S>
+inline S coeff_dinv(S t2) noexcept {
+  using std::sin;
+  using std::cos;
+  using std::sqrt;
+  if (t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)) return horner(t2, kDinv);
+  const S t = sqrt(t2);
+  const S h = t / 2;
+  return (1 - h * cos(h) / sin(h)) / t2;
+}
+
+}  // namespace tse3gnc::lie_detail
