@@ -6,6 +6,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products (se3.hpp)
+#include <Eigen/LU>        // inverse() in project()
 #include <algorithm>
 #include <cmath>
 
@@ -83,7 +85,7 @@ inline Mat3<S> from_quaternion(const Eigen::Matrix<S, 4, 1>& q) noexcept {
   const S w = q(0), x = q(1), y = q(2), z = q(3);
   Mat3<S> R;
   R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),    //
+      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
       2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
   return R;
 }
