@@ -90,6 +90,8 @@ if(TSE3GNC_BUILD_PYTHON OR SKBUILD)
   target_compile_options(_core PRIVATE -O3)
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION tse3gnc)
+    # The built-in scenarios travel with the package (tse3gnc/scenarios/*.toml and their data files).
+    install(DIRECTORY scenarios/ DESTINATION tse3gnc/scenarios)
   else()
     # Developer builds: the module lands in <build>/python/tse3gnc; set TSE3GNC_CORE_DIR to that folder.
     set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/tse3gnc)
