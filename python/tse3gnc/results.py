@@ -1,0 +1,216 @@
+"""Results of a closed-loop run: an xarray Dataset with units, a summary, and files on disk.
+
+The summary keys (scripts rely on them) are listed in ``SUMMARY_KEYS``; convergence times are the first
+time after which an error stays below its threshold until the end of the run (``None`` if never).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Result", "SUMMARY_KEYS", "settle_time", "summarize", "to_dataset"]
+
+SUMMARY_KEYS = (
+    "scenario",
+    "seed",
+    "nav",
+    "pos_err0_m",
+    "t_pos_5pct_s",
+    "t_pos_1pct_s",
+    "t_att_5deg_s",
+    "t_att_1deg_s",
+    "pos_err_late_rms_m",
+    "att_err_late_rms_deg",
+    "frac_inside_3sigma",
+    "mean_nis",
+    "mean_nees",
+    "est_rms",
+    "peak_force_N",
+    "peak_torque_Nm",
+    "delta_v_mps",
+    "wall_s",
+)
+
+#: Estimation statistics (3-sigma fraction, RMS, NEES) skip the first seconds of the run.
+STATS_AFTER_S = 20.0
+
+_COMPONENTS = [f"{g}_{a}" for g in ("theta", "rho", "omega", "v") for a in "xyz"]
+
+
+def rotation_angle(R: np.ndarray) -> np.ndarray:
+    """Rotation angle of (..., 3, 3) matrices, accurate near 0 and pi (atan2 of |vee| and trace)."""
+    s = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1)
+    c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
+    return np.arctan2(np.linalg.norm(s, axis=-1), c)
+
+
+def settle_time(t: np.ndarray, err: np.ndarray, threshold: float) -> float | None:
+    """First time after which err stays <= threshold until the end; None if the last sample is above."""
+    above = np.nonzero(err > threshold)[0]
+    if above.size == 0:
+        return float(t[0])
+    last = above[-1]
+    if last == len(t) - 1:
+        return None
+    return float(t[last + 1])
+
+
+def _none_if_nan(x: float) -> float | None:
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -> dict[str, Any]:
+    """The run summary (see SUMMARY_KEYS) from the raw arrays of the closed loop."""
+    t = data["t"]
+    pos_err = np.linalg.norm(data["true_r"] - data["ref_r"], axis=1)
+    att_err = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", data["ref_R"], data["true_R"])))
+    e0 = float(pos_err[0])
+    late = t >= 0.5 * t[-1]
+    after = t >= min(STATS_AFTER_S, 0.5 * t[-1])
+    err, sig = data["err"], data["sigma"]
+    use_filter = nav == "ukf"
+    if use_filter:
+        inside = np.abs(err[after]) <= 3.0 * sig[after]
+        frac = float(inside.mean())
+        nis = data["nis"][np.isfinite(data["nis"])]
+        nees = data["nees"][after]
+        mean_nis = float(nis.mean()) if nis.size else float("nan")
+        mean_nees = float(np.nanmean(nees)) if nees.size else float("nan")
+    else:
+        frac = mean_nis = mean_nees = float("nan")
+    e_after = err[after]
+    est_rms = {
+        "theta_deg": float(np.degrees(np.sqrt(np.mean(np.sum(e_after[:, 0:3] ** 2, 1))))),
+        "r_m": float(np.sqrt(np.mean(np.sum((data["est_r"][after] - data["true_r"][after]) ** 2, 1)))),
+        "omega_dps": float(np.degrees(np.sqrt(np.mean(np.sum(e_after[:, 6:9] ** 2, 1))))),
+        "v_mps": float(np.sqrt(np.mean(np.sum(e_after[:, 9:12] ** 2, 1)))),
+    }
+    u = data["u"]
+    force = np.linalg.norm(u[:, 3:6], axis=1)
+    torque = np.linalg.norm(u[:, 0:3], axis=1)
+    dt = np.diff(t)
+    mass = float(data["mass"])
+    return {
+        "scenario": scenario,
+        "seed": int(seed),
+        "nav": nav,
+        "pos_err0_m": e0,
+        "t_pos_5pct_s": settle_time(t, pos_err, 0.05 * e0),
+        "t_pos_1pct_s": settle_time(t, pos_err, 0.01 * e0),
+        "t_att_5deg_s": settle_time(t, att_err, 5.0),
+        "t_att_1deg_s": settle_time(t, att_err, 1.0),
+        "pos_err_late_rms_m": float(np.sqrt(np.mean(pos_err[late] ** 2))),
+        "att_err_late_rms_deg": float(np.sqrt(np.mean(att_err[late] ** 2))),
+        "frac_inside_3sigma": _none_if_nan(frac),
+        "mean_nis": _none_if_nan(mean_nis),
+        "mean_nees": _none_if_nan(mean_nees),
+        "est_rms": est_rms if use_filter else {k: 0.0 for k in est_rms},
+        "peak_force_N": float(force.max()),
+        "peak_torque_Nm": float(torque.max()),
+        "delta_v_mps": float(np.sum(force[:-1] * dt) / mass),
+        "wall_s": float(data["wall_s"]),
+    }
+
+
+def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
+    """The raw arrays as an xarray Dataset with dimensions time, axis (x, y, z), row/col and component."""
+    import xarray as xr
+
+    vec = ("time", "axis")
+    mat = ("time", "row", "col")
+    units = {
+        "true_r": "m", "est_r": "m", "ref_r": "m", "true_r_body": "m", "est_r_body": "m", "ref_r_body": "m",
+        "true_v": "m/s", "est_v": "m/s", "ref_v": "m/s",
+        "true_omega": "rad/s", "est_omega": "rad/s",
+        "true_theta": "rad", "est_theta": "rad", "ref_theta": "rad",
+        "true_R": "1", "est_R": "1", "ref_R": "1",
+        "meas": "mixed: rad, m, rad/s, m/s", "err": "mixed: rad, m, rad/s, m/s", "sigma": "mixed: rad, m, rad/s, m/s",
+        "moment": "N m", "force": "N", "nis": "1", "nees": "1", "pos_err": "m", "att_err": "deg",
+    }
+    desc = {
+        "true_r": "true position of the centre of mass in N",
+        "est_r": "estimated position in N",
+        "ref_r": "reference position in N",
+        "true_r_body": "true position in the small-body frame B",
+        "est_r_body": "estimated position in B",
+        "ref_r_body": "reference position in B",
+        "true_v": "true velocity in the spacecraft frame S",
+        "est_v": "estimated velocity in S",
+        "ref_v": "reference inertial velocity in N",
+        "true_omega": "true angular velocity in S",
+        "est_omega": "estimated angular velocity in S",
+        "true_theta": "rotation vector of the true attitude (S to N)",
+        "est_theta": "rotation vector of the estimated attitude",
+        "ref_theta": "rotation vector of the reference attitude",
+        "meas": "measurement z ([Theta; r; omega; v] for pose, [log(g); V] for se3_log)",
+        "err": "estimation error phi^-1(x_hat, x) = [log(g_hat^-1 g); V - V_hat]",
+        "sigma": "filter standard deviations sqrt(diag P) in the same coordinates",
+        "moment": "control moment in S (applied from this sample to the next)",
+        "force": "control force in S",
+        "nis": "normalised innovation squared of the update at this sample (NaN if none)",
+        "nees": "normalised estimation error squared after the update",
+        "pos_err": "distance between true and reference positions",
+        "att_err": "angle between true and reference attitudes",
+    }
+    ds = xr.Dataset(coords={"time": data["t"], "axis": ["x", "y", "z"], "component": _COMPONENTS})
+    for name, arr in data.items():
+        if not isinstance(arr, np.ndarray) or arr.ndim == 0 or name == "t":
+            continue
+        if arr.ndim == 1:
+            dims: tuple[str, ...] = ("time",)
+        elif arr.ndim == 3:
+            dims = mat
+        elif arr.shape[1] == 3:
+            dims = vec
+        elif arr.shape[1] == 12:
+            dims = ("time", "component")
+        else:
+            continue
+        ds[name] = (dims, arr)
+        if name in units:
+            ds[name].attrs["units"] = units[name]
+        if name in desc:
+            ds[name].attrs["description"] = desc[name]
+    ds["time"].attrs["units"] = "s"
+    for k, v in attrs.items():
+        ds.attrs[k] = v if isinstance(v, str | int | float) else json.dumps(v)
+    return ds
+
+
+@dataclass
+class Result:
+    """A finished run: ``dataset`` (xarray), ``summary`` (dict), ``data`` (the raw numpy arrays)."""
+
+    data: dict[str, np.ndarray]
+    summary: dict[str, Any]
+    scenario: Any = None
+    _dataset: Any = field(default=None, repr=False)
+
+    @property
+    def dataset(self) -> Any:
+        if self._dataset is None:
+            attrs = {"scenario": self.summary["scenario"], "seed": self.summary["seed"], "nav": self.summary["nav"]}
+            self._dataset = to_dataset(self.data, attrs)
+        return self._dataset
+
+    def save(self, out: str | Path, figures: bool = True) -> Path:
+        """Write run.nc (NetCDF), summary.json and, unless figures=False, the figures (PNG) into out."""
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
+        ds = self.dataset
+        try:
+            ds.to_netcdf(out / "run.nc", engine="h5netcdf")
+        except (ImportError, ValueError):
+            ds.to_netcdf(out / "run.nc", engine="scipy")
+        if figures:
+            from . import plots
+
+            plots.save_all(self, out)
+        return out
