@@ -1,0 +1,47 @@
+// Counts heap allocations by interposing the C allocation functions (glibc): operator new and Eigen's
+// aligned_malloc both end in malloc, so one counter sees both. Include in exactly one translation unit per
+// test executable; tests read tse3gnc_test::allocations() before and after the code under test.
+#pragma once
+
+#include <mm_malloc.h>
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+}
+
+namespace tse3gnc_test {
+inline std::atomic<long> allocation_count{0};
+inline long allocations() {
+  return allocation_count.load();
+}
+}  // namespace tse3gnc_test
+
+extern "C" {
+void* malloc(std::size_t n) noexcept {
+  tse3gnc_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t k, std::size_t n) noexcept {
+  tse3gnc_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(k, n);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  tse3gnc_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) noexcept {
+  tse3gnc_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) noexcept {
+  tse3gnc_test::allocation_count.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(a, n);
+  return *out ? 0 : 12;
+}
+}
