@@ -178,6 +178,17 @@ TEST(Orbit, SampledReferenceIsTheClosestSample) {
   }
 }
 
+TEST(Orbit, WindowedSampleSearchEqualsBruteForce) {
+  for (double e : {1e-3, 0.5}) {
+    KeplerElements<double> el{70.7e3, e, 0.4, 0.2, 1.3, 0.0};
+    Orbit<double> orb(kMuPan, el, 3600, OrbitMode::sampled);
+    for (int k = 0; k < 300; ++k) {
+      const V3 r = orb.point_at_eccentric(0.0211 * k).r * (1 + 0.15 * std::sin(1.7 * k)) + rand_vec(5e3);
+      EXPECT_EQ(orb.closest_sample_near(r), orb.closest_sample(r)) << "e " << e << " k " << k;
+    }
+  }
+}
+
 TEST(Orbit, ContinuousReferenceOnTheOrbitIsThePointItself) {
   Orbit<double> orb(kMuPan, pan_elements(), 3600, OrbitMode::continuous,
                     rotation_from_rotvec<double>(V3(0.2, 0.1, 0.15)));

@@ -4,6 +4,8 @@
 // Two modes:
 //   sampled     the closest of n points sampled at construction (uniform in eccentric anomaly), with its
 //               velocity: the paper's logic. The reference jumps from sample to sample (spacing 2 pi a / n).
+//               The search looks at the samples around the continuous closest point (closest_sample_near);
+//               the paper's brute-force search over all n is closest_sample (same answer, tested).
 //   continuous  the closest point of the ellipse itself, by Newton steps on the eccentric anomaly E from the
 //               anomaly of the spacecraft's projection onto the orbit plane (the right basin for e well below
 //               1).
@@ -151,6 +153,29 @@ class Orbit {
     return best;
   }
 
+  /// Index of the closest sample among the few around the continuous closest point (samples are uniform in
+  /// E): the same as closest_sample wherever closest_eccentric finds the global minimum, at a cost
+  /// independent of n.
+  int closest_sample_near(const Vec3<S>& r) const noexcept {
+    const int n = samples();
+    if (n == 0) return -1;
+    const S two_pi = S(2) * S(M_PI);
+    S E = std::fmod(closest_eccentric(r), two_pi);
+    if (E < 0) E += two_pi;
+    const int k0 = static_cast<int>(std::lround(E / two_pi * n));
+    int best = -1;
+    S d2 = std::numeric_limits<S>::infinity();
+    for (int j = -3; j <= 3; ++j) {
+      const int k = ((k0 + j) % n + n) % n;
+      const S dk = (samples_[static_cast<size_t>(k)].r - r).squaredNorm();
+      if (dk < d2) {
+        d2 = dk;
+        best = k;
+      }
+    }
+    return best;
+  }
+
   const OrbitPoint<S>& sample(int k) const noexcept { return samples_[static_cast<size_t>(k)]; }
 
   /// The reference: the closest orbit point (sampled or continuous) with its velocity and acceleration.
@@ -159,7 +184,7 @@ class Orbit {
     ref.R = attitude_;
     OrbitPoint<S> p;
     if (mode_ == OrbitMode::sampled && !samples_.empty()) {
-      p = samples_[static_cast<size_t>(closest_sample(x_hat.r))];
+      p = samples_[static_cast<size_t>(closest_sample_near(x_hat.r))];
     } else {
       p = point_at_eccentric(closest_eccentric(x_hat.r));
     }
