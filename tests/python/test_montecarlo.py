@@ -1,0 +1,283 @@
+"""Monte Carlo campaigns: seeding, dispersions, storage and resume, Dask execution, consistency statistics."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tse3gnc import dispersions
+from tse3gnc import montecarlo as mc
+from tse3gnc.scenario import Scenario
+
+# --------------------------------------------------------------------------------------------------
+# Chi-square quantiles and the consistency band (no closed loop needed)
+
+
+@pytest.mark.parametrize("dof", [1, 2, 3, 12, 24, 120, 1200, 12000, 120000])
+def test_chi2_quantile_matches_scipy(dof):
+    stats = pytest.importorskip("scipy.stats")
+    for p in (1e-6, 0.001, 0.025, 0.3, 0.5, 0.7, 0.975, 0.999, 1 - 1e-6):
+        want = stats.chi2.ppf(p, dof)
+        got = mc.chi2_quantile(p, dof)
+        assert got == pytest.approx(want, rel=1e-10), (p, dof)
+
+
+def test_chi2_mean_band_is_the_chi2_of_the_sum():
+    stats = pytest.importorskip("scipy.stats")
+    for n in (1, 7, 100, 1000):
+        lo, hi = mc.chi2_mean_band(12, n)
+        want = stats.chi2.ppf([0.025, 0.975], 12 * n) / n
+        assert (lo, hi) == pytest.approx(tuple(want), rel=1e-10)
+    with pytest.raises(ValueError, match="'p'"):
+        mc.chi2_quantile(1.0, 3)
+
+
+def _gaussian_nees(rng, runs, steps, scale=1.0, dim=12):
+    """NEES of Gaussian errors drawn from scale * P, evaluated with P (a random SPD covariance)."""
+    A = rng.standard_normal((dim, dim))
+    P = A @ A.T + dim * np.eye(dim)
+    L = np.linalg.cholesky(P)
+    e = np.sqrt(scale) * rng.standard_normal((runs, steps, dim)) @ L.T
+    Pinv = np.linalg.inv(P)
+    return np.einsum("rki,ij,rkj->rk", e, Pinv, e)
+
+
+def test_nees_band_on_consistent_gaussian_errors():
+    # Errors truly distributed as N(0, P): the across-run mean NEES lies in its 95 % band 95 % of the time.
+    rng = np.random.default_rng(1)
+    steps = 2000
+    nees = _gaussian_nees(rng, runs=40, steps=steps)
+    c = mc.consistency(nees, dof=12)
+    sd = np.sqrt(0.95 * 0.05 / steps)
+    assert abs(c["fraction"] - 0.95) < 4 * sd, c["fraction"]
+    assert np.all(c["count"] == 40)
+    # The same with missing samples (as NIS without an update): bands follow the per-sample count.
+    nis = nees.copy()
+    nis[rng.random(nis.shape) < 0.3] = np.nan
+    c2 = mc.consistency(nis, dof=12)
+    assert len(np.unique(c2["count"])) > 3
+    assert abs(c2["fraction"] - 0.95) < 4 * sd, c2["fraction"]
+
+
+def test_nees_band_detects_an_optimistic_filter():
+    # Errors 30 % larger in variance than the covariance claims: the mean falls outside most of the time.
+    rng = np.random.default_rng(2)
+    c = mc.consistency(_gaussian_nees(rng, runs=40, steps=500, scale=1.3), dof=12)
+    assert c["fraction"] < 0.1
+    # and a pessimistic one (covariance too large) falls below the band
+    c = mc.consistency(_gaussian_nees(rng, runs=40, steps=500, scale=0.7), dof=12)
+    assert c["fraction"] < 0.1
+    assert np.mean(c["mean"] < c["lo"]) > 0.9
+
+
+# --------------------------------------------------------------------------------------------------
+# Seeds and dispersions
+
+
+def test_run_seeds_come_from_spawned_children():
+    children = np.random.SeedSequence(42).spawn(5)
+    for i, child in enumerate(children):
+        sim_seed, rng = mc.run_seed(42, i)
+        words = child.generate_state(2, dtype=np.uint64)
+        assert sim_seed == int(words[0]) & (2**63 - 1)
+        assert rng.random() == np.random.default_rng(int(words[1])).random()
+    seeds = {mc.run_seed(42, i)[0] for i in range(200)}
+    assert len(seeds) == 200
+
+
+def test_dispersion_draws_have_the_declared_spread():
+    table = {
+        "sigma_theta_rad": 0.1, "sigma_r_m": 50.0, "sigma_omega_rps": 0.01, "sigma_v_mps": 0.02,
+        "mass_rel": 0.05, "inertia_rel": 0.1, "mu_rel": 0.02, "c20_rel": 0.2, "c22_rel": 0.0,
+    }  # fmt: skip
+    rng = np.random.default_rng(3)
+    draws = [dispersions.draw(table, rng) for _ in range(4000)]
+    for key, s in (("dtheta", 0.1), ("dr", 50.0), ("domega", 0.01), ("dv", 0.02)):
+        x = np.array([d[key] for d in draws])
+        assert np.std(x, axis=0) == pytest.approx([s] * 3, rel=0.06)
+        assert np.all(np.abs(np.mean(x, axis=0)) < 4 * s / np.sqrt(len(draws)))
+    for key, rel in (("mass", 0.05), ("mu", 0.02), ("c20", 0.2)):
+        f = np.array([d[key] for d in draws])
+        assert f.min() >= 1 - rel and f.max() <= 1 + rel
+        assert np.std(f) == pytest.approx(rel / np.sqrt(3), rel=0.06)  # uniform on [-rel, rel]
+    assert all(d["c22"] == 1.0 for d in draws)
+    # Turning a dispersion on does not change the draws of the others (same stream layout).
+    a = dispersions.draw({"sigma_r_m": 1.0}, np.random.default_rng(9))
+    b = dispersions.draw({"sigma_r_m": 1.0, "mass_rel": 0.1}, np.random.default_rng(9))
+    assert np.array_equal(a["dr"], b["dr"]) and a["mass"] == 1.0 and b["mass"] != 1.0
+
+
+def test_dispersions_apply_to_the_truth_only():
+    cfg = {
+        "R0": np.eye(3), "r0": np.array([1000.0, 0, 0]), "omega0": np.zeros(3), "v0": np.zeros(3),
+        "mass": 60.0, "inertia": np.diag([4.97, 6.16, 8.37]),
+        "gravity": {"model": "degree2", "mu": 5.2, "c20": -0.03, "c22": 0.005, "r_ref": 282.5},
+    }  # fmt: skip
+    table = {"sigma_theta_rad": 0.2, "sigma_r_m": 10.0, "mass_rel": 0.05, "inertia_rel": 0.3, "c20_rel": 0.2}
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        d = dispersions.draw(table, rng)
+        out = dispersions.apply(cfg, d, rng)
+        R = out["R0"]
+        assert np.allclose(R.T @ R, np.eye(3), atol=1e-14) and np.linalg.det(R) > 0
+        # R0 exp(dtheta^): the relative rotation's angle is |dtheta|
+        ang = np.arccos(np.clip((np.trace(cfg["R0"].T @ R) - 1) / 2, -1, 1))
+        assert ang == pytest.approx(np.linalg.norm(d["dtheta"]), rel=1e-9)
+        assert np.allclose(out["r0"] - cfg["r0"], d["dr"])
+        tr = out["truth"]
+        assert set(tr) == {"mass", "inertia", "c20"}
+        assert tr["mass"] == pytest.approx(60.0 * d["mass"])
+        ev = np.sort(np.linalg.eigvalsh(tr["inertia"]))
+        assert ev[0] + ev[1] >= ev[2] and np.allclose(tr["inertia"], tr["inertia"].T)
+        assert cfg["mass"] == 60.0 and "truth" not in cfg  # the nominal config is untouched
+    with pytest.raises(ValueError, match="c22_rel"):
+        g = dict(cfg, gravity={"model": "point_mass", "mu": 5.2})
+        dispersions.apply(g, dispersions.draw({"c22_rel": 0.1}, rng))
+
+
+# --------------------------------------------------------------------------------------------------
+# Campaigns on the closed loop
+
+
+def _has_sim() -> bool:
+    from tse3gnc import _core
+
+    return hasattr(getattr(_core, "sim", None), "ClosedLoop")
+
+
+needs_sim = pytest.mark.skipif(not _has_sim(), reason="the C++ closed loop (_core.sim.ClosedLoop) is not built")
+
+DISP = {
+    "sigma_theta_deg": 5.0, "sigma_r_m": 50.0, "sigma_omega_dps": 1.0, "sigma_v_mps": 0.05,
+    "mass_rel": 0.05, "inertia_rel": 0.05, "mu_rel": 0.05, "c20_rel": 0.2, "c22_rel": 0.2,
+}  # fmt: skip
+
+
+def _small(duration: float = 20.0) -> Scenario:
+    return Scenario.load("bennu").with_overrides(top={"duration_s": duration}, dispersions=DISP)
+
+
+def _runs(folder: Path) -> dict[int, dict]:
+    return {i: mc.load_run(p) for i, p in mc.finished_runs(folder).items()}
+
+
+def _assert_same_runs(a: dict[int, dict], b: dict[int, dict]) -> None:
+    assert sorted(a) == sorted(b)
+    for i in a:
+        for k, v in a[i].items():
+            if k == "summary":
+                sa = {x: y for x, y in v.items() if x != "wall_s"}
+                sb = {x: y for x, y in b[i][k].items() if x != "wall_s"}
+                assert sa == sb, (i, k)
+            else:
+                np.testing.assert_array_equal(v, b[i][k], err_msg=f"run {i} {k}")
+
+
+@needs_sim
+def test_runs_identical_with_one_and_two_workers(tmp_path):
+    s = _small()
+    ref = mc.montecarlo(s, runs=6, workers=0, out=tmp_path / "w0", seed=7, progress=False, figures=False)
+    mc.montecarlo(s, runs=6, workers=1, out=tmp_path / "w1", seed=7, progress=False, figures=False)
+    two = mc.montecarlo(s, runs=6, workers=2, out=tmp_path / "w2", seed=7, progress=False, batch=1)
+    r0, r1, r2 = (_runs(tmp_path / w) for w in ("w0", "w1", "w2"))
+    assert len(r0) == 6
+    _assert_same_runs(r0, r1)
+    _assert_same_runs(r0, r2)
+    # the dispersions really differ between runs, and the runs with them
+    assert len({float(r["disp_mass"]) for r in r0.values()}) == 6
+    assert len({float(r["pos_err"][0]) for r in r0.values()}) == 6
+    # a small campaign on a LocalCluster: its summary and figures
+    assert two["workers"] == 2 and two["runs"] == 6 and two["runs_new"] == 6 and two["failed"] == {}
+    for key in ("scenario", "seed", "runs", "converged_fraction", "t_pos_5pct_s", "mean_nees", "mean_nis",
+                "wall_s", "nees_band_fraction", "nis_band_fraction"):  # fmt: skip
+        assert key in two
+    assert two["scenario"] == "bennu" and two["seed"] == 7
+    on_disk = json.loads((tmp_path / "w2" / "summary.json").read_text())
+    assert on_disk["runs"] == 6 and on_disk["converged_fraction"] == two["converged_fraction"]
+    for png in ("nees.png", "envelopes.png", "convergence.png"):
+        assert (tmp_path / "w2" / png).stat().st_size > 1000
+    # the same campaign with nothing left to do resumes instantly and changes nothing
+    again = mc.montecarlo(s, runs=6, workers=2, out=tmp_path / "w2", seed=7, progress=False, figures=False)
+    assert again["runs_new"] == 0 and again["converged_fraction"] == two["converged_fraction"]
+    _assert_same_runs(r0, _runs(tmp_path / "w2"))
+    # extending a campaign keeps the first runs and adds runs that equal a fresh campaign's
+    mc.montecarlo(s, runs=8, workers=0, out=tmp_path / "w0", seed=7, progress=False, figures=False)
+    r8 = _runs(tmp_path / "w0")
+    assert sorted(r8) == list(range(8))
+    _assert_same_runs({i: r8[i] for i in range(6)}, r0)
+
+
+@needs_sim
+def test_manifest_mismatch_is_a_clear_error(tmp_path):
+    s = _small(5.0)
+    mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=1, progress=False, figures=False)
+    with pytest.raises(mc.CampaignError, match=r"master seed: 1 there, 2 here"):
+        mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=2, progress=False)
+    with pytest.raises(mc.CampaignError, match=r"nav: 'ukf' there, 'truth' here"):
+        mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=1, nav="truth", progress=False)
+    other = s.with_overrides(dispersions={"mass_rel": 0.1})
+    with pytest.raises(mc.CampaignError, match=r"scenario configuration"):
+        mc.montecarlo(other, runs=1, workers=0, out=tmp_path, seed=1, progress=False)
+    pan = Scenario.load("pan").with_overrides(top={"duration_s": 5.0})
+    with pytest.raises(mc.CampaignError, match=r"scenario: 'bennu' there, 'pan' here"):
+        mc.montecarlo(pan, runs=1, workers=0, out=tmp_path, seed=1, progress=False)
+    assert sorted(mc.finished_runs(tmp_path)) == [0]  # nothing was mixed in
+    with pytest.raises(ValueError, match="'runs'"):
+        mc.montecarlo(s, runs=0, workers=0, out=tmp_path / "x")
+    with pytest.raises(ValueError, match="not both"):
+        mc.montecarlo(s, runs=1, workers=1, scheduler="tcp://127.0.0.1:1", out=tmp_path / "x")
+
+
+_CHILD = textwrap.dedent(
+    """
+    import sys
+    from tse3gnc import montecarlo as mc
+    from tse3gnc.scenario import Scenario
+    disp = {disp!r}
+    s = Scenario.load("bennu").with_overrides(top={{"duration_s": {duration}}}, dispersions=disp)
+    if __name__ == "__main__":
+        mc.montecarlo(s, runs={runs}, workers=2, out=sys.argv[1], seed=3, progress=False, batch=1, figures=False)
+    """
+)
+
+
+@needs_sim
+def test_resume_after_the_client_is_killed(tmp_path):
+    runs, duration = 60, 30.0
+    script = tmp_path / "campaign.py"
+    script.write_text(_CHILD.format(disp=DISP, duration=duration, runs=runs))
+    folder = tmp_path / "camp"
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(Path(mc.__file__).parents[1]), env.get("PYTHONPATH")) if p)
+    proc = subprocess.Popen([sys.executable, str(script), str(folder)], env=env, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and len(mc.finished_runs(folder)) < 5 and proc.poll() is None:
+            time.sleep(0.005)
+        os.kill(proc.pid, signal.SIGKILL)  # the client dies mid-campaign, without any clean-up
+        proc.wait()
+    finally:
+        # its LocalCluster's worker processes live in the session we gave it: end them too
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    killed_with = len(mc.finished_runs(folder))
+    assert 5 <= killed_with < runs, "the campaign was not interrupted midway"
+    s = _small(duration)
+    summary = mc.montecarlo(s, runs=runs, workers=2, out=folder, seed=3, progress=False, figures=False)
+    assert summary["runs"] == runs and summary["runs_new"] == runs - killed_with
+    files = sorted(p.name for p in (folder / "runs").iterdir())
+    assert files == [f"run_{i:06d}.npz" for i in range(runs)]  # each run exactly once, no partial file left
+    ref = tmp_path / "ref"
+    mc.montecarlo(s, runs=runs, workers=0, out=ref, seed=3, progress=False, figures=False)
+    _assert_same_runs(_runs(ref), _runs(folder))
