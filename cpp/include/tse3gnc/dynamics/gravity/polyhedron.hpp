@@ -1,0 +1,251 @@
+// The exact field of a homogeneous polyhedron (Werner & Scheeres 1997, Celest. Mech. 65, 313):
+//   U = G rho/2 sum_e r_e.E_e.r_e L_e - G rho/2 sum_f r_f.F_f.r_f omega_f
+//   a = -G rho sum_e E_e r_e L_e + G rho sum_f F_f r_f omega_f,   H = G rho sum_e E_e L_e - G rho sum_f F_f
+//   omega_f Laplacian = -G rho sum_f omega_f (0 outside, -4 pi G rho inside),
+// with r_e, r_f from the field point to a vertex of the edge/face, E_e = n_A n_A,e^T + n_B n_B,e^T the edge
+// dyad (face normals times the outward in-plane edge normals of the two faces), F_f = n_f n_f^T,
+// L_e = ln((r_i + r_j + e)/(r_i + r_j - e)) and omega_f the signed solid angle of face f
+// (van Oosterom & Strackee: 2 atan2(r1.(r2 x r3), r1 r2 r3 + r1 (r2.r3) + r2 (r3.r1) + r3 (r1.r2))).
+//
+// Speed: the dyads are precomputed, and edges and faces are stored as structure-of-arrays blocks that carry
+// their own vertex coordinates, so evaluate() streams through memory with no gather, no allocation and
+// fixed-size Eigen array blocks that vectorize (including log; atan2 is a branch-free polynomial here).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tse3gnc/dynamics/gravity/field.hpp"
+#include "tse3gnc/dynamics/gravity/mesh.hpp"
+
+// GCC 12 flags Eigen's AVX-512 reductions and sqrt (built on _mm512_undefined_pd) as uninitialized under
+// -march=native: a known false positive, silenced for this header only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace tse3gnc::gravity {
+
+namespace detail {
+
+/// atan2 on arrays, branch-free (vectorizes): reduce to t = min/max in [0, 1], then to |u| <= tan(pi/16)
+/// around 0, tan(pi/8) or 1, then an odd Taylor series to z^10 (truncation < 1e-17).
+template <class A>
+inline A atan2_array(const A& y, const A& x) {
+  using S = typename A::Scalar;
+  const S pi = S(3.14159265358979323846);
+  const A ax = x.abs(), ay = y.abs();
+  const A mx = ax.max(ay), mn = ax.min(ay);
+  const A t = mn / (mx > S(0)).select(mx, A::Ones());
+  const S t8 = S(0.41421356237309504880);          // tan(pi/8)
+  const auto hi = t > S(0.66817863791929891999);   // tan(3 pi/16)
+  const auto mid = t > S(0.19891236737965800691);  // tan(pi/16)
+  const A c = hi.select(A::Ones(), mid.select(A::Constant(t8), A::Zero()));
+  const A base = hi.select(A::Constant(pi / 4), mid.select(A::Constant(pi / 8), A::Zero()));
+  const A u = (t - c) / (S(1) + t * c);
+  const A z = u * u;
+  A p = A::Constant(S(1) / 21);
+  for (int k = 9; k >= 0; --k) p = S(1) / S(2 * k + 1) - z * p;
+  A r = base + u * p;
+  r = (ay > ax).select(pi / 2 - r, r);
+  r = (x < S(0)).select(pi - r, r);
+  return (y < S(0)).select(-r, r);
+}
+
+}  // namespace detail
+
+template <class S>
+class Polyhedron : public FieldBase<Polyhedron<S>, S> {
+ public:
+  static constexpr int B = 16;  // block length of the structure-of-arrays loops
+  using Block = Eigen::Array<S, B, 1>;
+  static constexpr double G_SI = 6.67430e-11;  // CODATA 2018 [m^3 kg^-1 s^-2]
+
+  /// Field of the mesh with total GM = mu (density mu/(G volume)).
+  static Polyhedron from_mu(const TriMesh& mesh, S mu) {
+    if (!(std::isfinite(static_cast<double>(mu)) && mu > S(0)))
+      throw std::invalid_argument("mu must be a finite number > 0");
+    Polyhedron p(mesh);
+    p.G_rho_ = mu / S(p.volume_);
+    return p;
+  }
+  /// Field of the mesh with density rho [kg/m^3] (G in SI unless given).
+  static Polyhedron from_density(const TriMesh& mesh, S density, S G = S(G_SI)) {
+    if (!(std::isfinite(static_cast<double>(density)) && density > S(0)))
+      throw std::invalid_argument("density must be a finite number > 0");
+    if (!(std::isfinite(static_cast<double>(G)) && G > S(0)))
+      throw std::invalid_argument("G must be a finite number > 0");
+    Polyhedron p(mesh);
+    p.G_rho_ = G * density;
+    return p;
+  }
+
+  S mu() const noexcept { return G_rho_ * S(volume_); }
+  S G_rho() const noexcept { return G_rho_; }
+  S volume() const noexcept { return S(volume_); }
+  /// Centre of mass of the homogeneous body (the frame B origin should sit there).
+  const Eigen::Vector3d& center_of_mass() const noexcept { return com_; }
+  int num_vertices() const noexcept { return nv_; }
+  int num_faces() const noexcept { return nf_; }
+  int num_edges() const noexcept { return ne_; }
+  bool valid() const noexcept { return nf_ > 0 && std::isfinite(G_rho_) && G_rho_ > S(0); }
+
+  /// Sum of the faces' signed solid angles: 4 pi inside, 0 outside, 2 pi on a face.
+  S solid_angle_sum(const Vec3<S>& x) const noexcept {
+    Block acc = Block::Zero();
+    for (size_t b = 0; b < fx_[0].size() / B; ++b) acc += omega_block(x, b);
+    return acc.sum();
+  }
+  /// Laplacian of U (Poisson): -G rho sum omega_f.
+  S laplacian(const Vec3<S>& x) const noexcept { return -G_rho_ * solid_angle_sum(x); }
+  bool inside(const Vec3<S>& x_B) const noexcept {
+    return solid_angle_sum(x_B) > S(2 * 3.14159265358979323846);
+  }
+
+  void evaluate(const Vec3<S>& x, S* U, Vec3<S>* a, Mat3<S>* H) const noexcept {
+    // Per-lane accumulators, reduced once at the end.
+    Block u = Block::Zero(), ax = u, ay = u, az = u, hxx = u, hyy = u, hzz = u, hxy = u, hxz = u, hyz = u;
+    const size_t ne_blocks = ex_[0].size() / B;
+    for (size_t b = 0; b < ne_blocks; ++b) {
+      const size_t o = b * B;
+      auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+      const Block rix = ld(ex_[0]) - x.x(), riy = ld(ex_[1]) - x.y(), riz = ld(ex_[2]) - x.z();
+      const Block rjx = ld(ex_[3]) - x.x(), rjy = ld(ex_[4]) - x.y(), rjz = ld(ex_[5]) - x.z();
+      const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
+      const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
+      const Block len = ld(elen_), s = ri + rj;
+      const Block L = ((s + len) / (s - len)).log();
+      const Block Exx = ld(E_[0]), Eyy = ld(E_[1]), Ezz = ld(E_[2]), Exy = ld(E_[3]), Exz = ld(E_[4]),
+                  Eyz = ld(E_[5]);
+      const Block Erx = Exx * rix + Exy * riy + Exz * riz;
+      const Block Ery = Exy * rix + Eyy * riy + Eyz * riz;
+      const Block Erz = Exz * rix + Eyz * riy + Ezz * riz;
+      u += (rix * Erx + riy * Ery + riz * Erz) * L;
+      ax -= Erx * L, ay -= Ery * L, az -= Erz * L;
+      hxx += Exx * L, hyy += Eyy * L, hzz += Ezz * L, hxy += Exy * L, hxz += Exz * L, hyz += Eyz * L;
+    }
+    const size_t nf_blocks = fx_[0].size() / B;
+    for (size_t b = 0; b < nf_blocks; ++b) {
+      const size_t o = b * B;
+      auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+      const Block w = omega_block(x, b);
+      const Block nx = ld(fn_[0]), ny = ld(fn_[1]), nz = ld(fn_[2]);
+      const Block d = nx * (ld(fx_[0]) - x.x()) + ny * (ld(fx_[1]) - x.y()) + nz * (ld(fx_[2]) - x.z());
+      const Block dw = d * w;
+      u -= d * dw;
+      ax += nx * dw, ay += ny * dw, az += nz * dw;
+      hxx -= nx * nx * w, hyy -= ny * ny * w, hzz -= nz * nz * w;
+      hxy -= nx * ny * w, hxz -= nx * nz * w, hyz -= ny * nz * w;
+    }
+    if (U) *U = G_rho_ / 2 * u.sum();
+    if (a) *a = G_rho_ * Vec3<S>(ax.sum(), ay.sum(), az.sum());
+    if (H) {
+      const S xy = hxy.sum(), xz = hxz.sum(), yz = hyz.sum();
+      *H << hxx.sum(), xy, xz, xy, hyy.sum(), yz, xz, yz, hzz.sum();
+      *H *= G_rho_;
+    }
+  }
+
+  /// Third-derivative coupling term of the wrench (field.hpp): not provided (zero), ~1e-10 of the force.
+  Vec3<S> coupling_gradient(const Vec3<S>&, const Mat3<S>&) const noexcept { return Vec3<S>::Zero(); }
+
+ private:
+  explicit Polyhedron(const TriMesh& m) {
+    volume_ = check_mesh(m.vertices, m.faces);
+    const auto& V = m.vertices;
+    const auto& F = m.faces;
+    nv_ = static_cast<int>(V.size());
+    nf_ = static_cast<int>(F.size());
+    // Centre of mass: volume-weighted tetrahedron centroids.
+    com_.setZero();
+    for (const auto& t : F) com_ += V[t[0]].dot(V[t[1]].cross(V[t[2]])) * (V[t[0]] + V[t[1]] + V[t[2]]) / 4.0;
+    com_ /= 6.0 * volume_;
+    std::vector<Eigen::Vector3d> normal(F.size());
+    for (size_t f = 0; f < F.size(); ++f)
+      normal[f] = (V[F[f][1]] - V[F[f][0]]).cross(V[F[f][2]] - V[F[f][0]]).normalized();
+    // Each undirected edge once, with the face on each side (check_mesh guarantees exactly two).
+    std::unordered_map<std::uint64_t, int> first_face;
+    first_face.reserve(F.size() * 3);
+    auto key = [](int i, int j) {
+      return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint32_t>(j);
+    };
+    struct Edge {
+      int i, j, fa, fb;
+    };
+    std::vector<Edge> edges;
+    for (size_t f = 0; f < F.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int i = F[f][k], j = F[f][(k + 1) % 3];
+        const auto it = first_face.find(key(j, i));
+        if (it != first_face.end())
+          edges.push_back({j, i, it->second, static_cast<int>(f)});  // the earlier face traverses j -> i
+        else
+          first_face[key(i, j)] = static_cast<int>(f);
+      }
+    ne_ = static_cast<int>(edges.size());
+    const size_t ne_pad = (edges.size() + B - 1) / B * B, nf_pad = (F.size() + B - 1) / B * B;
+    for (int k = 0; k < 6; ++k) ex_[k].assign(ne_pad, S(V[0](k % 3)));  // padding: a zero-length edge at V0
+    elen_.assign(ne_pad, S(0));
+    for (auto& v : E_) v.assign(ne_pad, S(0));  // padding contributes exactly zero
+    for (size_t e = 0; e < edges.size(); ++e) {
+      const Edge& ed = edges[e];
+      // Face fa traverses i -> j (it was stored under key(i, j)); face fb traverses j -> i.
+      const Eigen::Vector3d t = V[ed.j] - V[ed.i];
+      const Eigen::Vector3d na = normal[ed.fa], nb = normal[ed.fb];
+      const Eigen::Vector3d ea = t.cross(na).normalized(), eb = (-t).cross(nb).normalized();
+      Eigen::Matrix3d Em = na * ea.transpose() + nb * eb.transpose();
+      Em = (Em + Em.transpose()) / 2;  // symmetric in exact arithmetic (W&S 1997)
+      for (int k = 0; k < 3; ++k) ex_[k][e] = S(V[ed.i](k)), ex_[3 + k][e] = S(V[ed.j](k));
+      elen_[e] = S(t.norm());
+      E_[0][e] = S(Em(0, 0)), E_[1][e] = S(Em(1, 1)), E_[2][e] = S(Em(2, 2));
+      E_[3][e] = S(Em(0, 1)), E_[4][e] = S(Em(0, 2)), E_[5][e] = S(Em(1, 2));
+    }
+    // Faces: the three corners and the unit normal; padding: a point face at V0 (solid angle exactly 0).
+    for (int k = 0; k < 9; ++k) fx_[k].assign(nf_pad, S(V[0](k % 3)));
+    for (auto& v : fn_) v.assign(nf_pad, S(0));
+    for (size_t f = 0; f < F.size(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        for (int k = 0; k < 3; ++k) fx_[3 * c + k][f] = S(V[F[f][c]](k));
+        fn_[c][f] = S(normal[f](c));
+      }
+  }
+
+  Block omega_block(const Vec3<S>& x, size_t b) const noexcept {
+    const size_t o = b * B;
+    auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+    const Block ax = ld(fx_[0]) - x.x(), ay = ld(fx_[1]) - x.y(), az = ld(fx_[2]) - x.z();
+    const Block bx = ld(fx_[3]) - x.x(), by = ld(fx_[4]) - x.y(), bz = ld(fx_[5]) - x.z();
+    const Block cx = ld(fx_[6]) - x.x(), cy = ld(fx_[7]) - x.y(), cz = ld(fx_[8]) - x.z();
+    const Block ra = (ax * ax + ay * ay + az * az).sqrt();
+    const Block rb = (bx * bx + by * by + bz * bz).sqrt();
+    const Block rc = (cx * cx + cy * cy + cz * cz).sqrt();
+    const Block num = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+    const Block den = ra * rb * rc + ra * (bx * cx + by * cy + bz * cz) + rb * (cx * ax + cy * ay + cz * az) +
+                      rc * (ax * bx + ay * by + az * bz);
+    return 2 * detail::atan2_array(num, den);
+  }
+
+  double volume_ = 0;
+  Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
+  S G_rho_ = S(0);
+  int nv_ = 0, nf_ = 0, ne_ = 0;
+  std::array<std::vector<S>, 6> ex_;  // edge endpoints i (x, y, z), j (x, y, z)
+  std::vector<S> elen_;
+  std::array<std::vector<S>, 6> E_;   // edge dyads xx, yy, zz, xy, xz, yz
+  std::array<std::vector<S>, 9> fx_;  // face corners a, b, c
+  std::array<std::vector<S>, 3> fn_;  // face unit normals
+};
+
+}  // namespace tse3gnc::gravity
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
