@@ -196,7 +196,12 @@ def _closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
 
     loop = _core.sim.ClosedLoop(cfg)
     loop.advance(loop.steps_total)
-    return _postprocess(loop.results(), cfg)
+    raw = loop.results()
+    data = _postprocess(raw, cfg)
+    term = raw.get("termination", getattr(loop, "termination", None))
+    if term is not None:
+        data["termination"] = np.asarray(str(getattr(term, "name", term)))
+    return data
 
 
 def _nav(scenario: Scenario, nav: str | None) -> str:
@@ -218,6 +223,8 @@ def simulate(scenario: Scenario, seed: int, index: int, nav: str | None = None) 
     data = _closed_loop(cfg)
     summary = summarize(data, scenario.name, sim_seed, nav)
     summary["run"] = int(index)
+    if "termination" in data:
+        summary["termination"] = str(data["termination"])
     err = np.asarray(data["err"], dtype=float)
     u = np.asarray(data["u"], dtype=float)
     att = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", data["ref_R"], data["true_R"])))
@@ -394,7 +401,13 @@ def campaign_statistics(
     files = sorted((i, p) for i, p in finished_runs(folder).items() if runs is None or i < runs)
     if not files:
         raise CampaignError(f"{folder}: no finished runs")
-    first = load_run(files[0][1])
+    # Runs that stopped early (e.g. the truth hit the body) are shorter: pad them with NaN to the longest.
+    lengths = []
+    for _, p in files:
+        with np.load(p, allow_pickle=False) as f:
+            lengths.append(len(f["t"]))
+    longest = int(np.argmax(lengths))
+    first = load_run(files[longest][1])
     K = len(first["t"])
     n = len(files)
     t = first["t"]
@@ -404,11 +417,12 @@ def campaign_statistics(
     }
     err2 = np.zeros((K, 12))
     var = np.zeros((K, 12))
+    cnt = np.zeros((K, 1))
     summaries = []
     nis_dof = int(first["nis_dof"])
     dof = int(first["err"].shape[1])
     for j, (_, p) in enumerate(files):
-        r = first if j == 0 else load_run(p)
+        r = first if j == longest else load_run(p)
         k = min(K, len(r["t"]))
         for key in keys:
             series[key][j, :k] = r[key][:k]
@@ -416,6 +430,7 @@ def campaign_statistics(
         s = r["sigma"][:k].astype(float)
         err2[:k] += e * e
         var[:k] += s * s
+        cnt[:k] += 1.0
         summaries.append(r["summary"])
     nav = manifest["nav"]
     use_filter = nav == "ukf"
@@ -476,7 +491,7 @@ def campaign_statistics(
             "fraction"
         ]
         summary["nees_band_final"] = [float(nees["lo"][-1]), float(nees["hi"][-1])]
-    stats: dict[str, np.ndarray] = {"t": t, "rms_err": np.sqrt(err2 / n), "mean_sigma": np.sqrt(var / n)}
+    stats: dict[str, np.ndarray] = {"t": t, "rms_err": np.sqrt(err2 / cnt), "mean_sigma": np.sqrt(var / cnt)}
     for key in ("pos_err", "att_err", "est_pos_err", "est_att_err"):
         stats[key] = np.nanquantile(series[key], [0.05, 0.5, 0.95], axis=0)
     for name, c in (("nees", nees), ("nis", nis)):

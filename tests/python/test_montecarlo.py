@@ -154,7 +154,9 @@ def _has_sim() -> bool:
     return hasattr(getattr(_core, "sim", None), "ClosedLoop")
 
 
-needs_sim = pytest.mark.skipif(not _has_sim(), reason="the C++ closed loop (_core.sim.ClosedLoop) is not built")
+needs_sim = pytest.mark.skipif(
+    not _has_sim(), reason="the C++ closed loop (_core.sim.ClosedLoop) is not built"
+)
 
 DISP = {
     "sigma_theta_deg": 5.0, "sigma_r_m": 50.0, "sigma_omega_dps": 1.0, "sigma_v_mps": 0.05,
@@ -185,7 +187,7 @@ def _assert_same_runs(a: dict[int, dict], b: dict[int, dict]) -> None:
 @needs_sim
 def test_runs_identical_with_one_and_two_workers(tmp_path):
     s = _small()
-    ref = mc.montecarlo(s, runs=6, workers=0, out=tmp_path / "w0", seed=7, progress=False, figures=False)
+    mc.montecarlo(s, runs=6, workers=0, out=tmp_path / "w0", seed=7, progress=False, figures=False)
     mc.montecarlo(s, runs=6, workers=1, out=tmp_path / "w1", seed=7, progress=False, figures=False)
     two = mc.montecarlo(s, runs=6, workers=2, out=tmp_path / "w2", seed=7, progress=False, batch=1)
     r0, r1, r2 = (_runs(tmp_path / w) for w in ("w0", "w1", "w2"))
@@ -245,7 +247,8 @@ _CHILD = textwrap.dedent(
     disp = {disp!r}
     s = Scenario.load("bennu").with_overrides(top={{"duration_s": {duration}}}, dispersions=disp)
     if __name__ == "__main__":
-        mc.montecarlo(s, runs={runs}, workers=2, out=sys.argv[1], seed=3, progress=False, batch=1, figures=False)
+        mc.montecarlo(s, runs={runs}, workers=2, out=sys.argv[1], seed=3, progress=False, batch=1,
+                      figures=False)
     """
 )
 
@@ -257,7 +260,9 @@ def test_resume_after_the_client_is_killed(tmp_path):
     script.write_text(_CHILD.format(disp=DISP, duration=duration, runs=runs))
     folder = tmp_path / "camp"
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(Path(mc.__file__).parents[1]), env.get("PYTHONPATH")) if p)
+    env["PYTHONPATH"] = os.pathsep.join(
+        p for p in (str(Path(mc.__file__).parents[1]), env.get("PYTHONPATH")) if p
+    )
     proc = subprocess.Popen([sys.executable, str(script), str(folder)], env=env, start_new_session=True)
     try:
         deadline = time.monotonic() + 60
