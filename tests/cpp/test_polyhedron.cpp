@@ -11,6 +11,7 @@
 
 #include "tse3gnc/dynamics/gravity/exact_ellipsoid.hpp"
 #include "tse3gnc/dynamics/gravity/mesh.hpp"
+#include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/dynamics/gravity/polyhedron.hpp"
 
 using namespace tse3gnc;
@@ -255,4 +256,15 @@ TEST(Polyhedron, Atan2ArrayIsAccurate) {
   }
   std::printf("FIGURE atan2_array max_rel_err %.3g\n", worst);
   EXPECT_LT(worst, 4e-16);  // 2 ulp
+}
+
+TEST(Polyhedron, InsideTheGravityModelVariant) {
+  const Poly p = Poly::from_mu(ellipsoid_mesh(282.5, 267.5, 254.0, 2), 5.2);
+  const Model<double> m(p);  // shares the mesh tables: no copy of the arrays
+  const V3 x(400, -100, 250);
+  EXPECT_EQ(m.potential(x), p.potential(x));
+  EXPECT_EQ(m.hessian(x), p.hessian(x));
+  EXPECT_EQ(m.mu(), p.mu());
+  EXPECT_TRUE(m.inside(V3(10, 20, 30)));
+  EXPECT_FALSE(m.inside(x));
 }

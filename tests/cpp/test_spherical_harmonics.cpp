@@ -11,6 +11,7 @@
 
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/gravity/exact_ellipsoid.hpp"
+#include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/dynamics/gravity/sh_file.hpp"
 #include "tse3gnc/dynamics/gravity/spherical_harmonics.hpp"
 
@@ -242,4 +243,16 @@ TEST(SphericalHarmonics, FileReader) {
   }
   EXPECT_THROW(read_sh_file(path), std::invalid_argument);
   EXPECT_THROW(read_sh_file(path + ".missing"), std::invalid_argument);
+}
+
+TEST(SphericalHarmonics, InsideTheGravityModelVariant) {
+  Mat C = Mat::Zero(3, 3), S = Mat::Zero(3, 3);
+  C(0, 0) = 1, C(2, 0) = -0.03, C(2, 2) = 0.005;
+  const SphericalHarmonics<double> sh(5.2, 282.5, C, S, false);
+  const Model<double> m(sh);
+  const Vec3<double> x(400, -100, 250);
+  EXPECT_EQ(m.potential(x), sh.potential(x));
+  EXPECT_EQ(m.acceleration(x), sh.acceleration(x));
+  EXPECT_EQ(m.mu(), 5.2);
+  EXPECT_TRUE(m.inside(Vec3<double>(100, 0, 0)));
 }

@@ -9,11 +9,14 @@
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/gravity/exact_ellipsoid.hpp"
 #include "tse3gnc/dynamics/gravity/point_mass.hpp"
+#include "tse3gnc/dynamics/gravity/polyhedron.hpp"
+#include "tse3gnc/dynamics/gravity/spherical_harmonics.hpp"
 
 namespace tse3gnc::gravity {
 
 template <class S>
-using Fields = std::variant<PointMass<S>, Degree2<S>, ExactEllipsoid<S>>;
+using Fields =
+    std::variant<PointMass<S>, Degree2<S>, ExactEllipsoid<S>, SphericalHarmonics<S>, Polyhedron<S>>;
 
 template <class S>
 class Model : public FieldBase<Model<S>, S> {

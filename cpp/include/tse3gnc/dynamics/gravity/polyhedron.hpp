@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
@@ -101,7 +102,7 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   /// Sum of the faces' signed solid angles: 4 pi inside, 0 outside, 2 pi on a face.
   S solid_angle_sum(const Vec3<S>& x) const noexcept {
     Block acc = Block::Zero();
-    for (size_t b = 0; b < fx_[0].size() / B; ++b) acc += omega_block(x, b);
+    for (size_t b = 0; b < d_->fx[0].size() / B; ++b) acc += omega_block(x, b);
     return acc.sum();
   }
   /// Laplacian of U (Poisson): -G rho sum omega_f.
@@ -113,18 +114,19 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   void evaluate(const Vec3<S>& x, S* U, Vec3<S>* a, Mat3<S>* H) const noexcept {
     // Per-lane accumulators, reduced once at the end.
     Block u = Block::Zero(), ax = u, ay = u, az = u, hxx = u, hyy = u, hzz = u, hxy = u, hxz = u, hyz = u;
-    const size_t ne_blocks = ex_[0].size() / B;
+    const Data& D = *d_;
+    const size_t ne_blocks = D.ex[0].size() / B;
     for (size_t b = 0; b < ne_blocks; ++b) {
       const size_t o = b * B;
       auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-      const Block rix = ld(ex_[0]) - x.x(), riy = ld(ex_[1]) - x.y(), riz = ld(ex_[2]) - x.z();
-      const Block rjx = ld(ex_[3]) - x.x(), rjy = ld(ex_[4]) - x.y(), rjz = ld(ex_[5]) - x.z();
+      const Block rix = ld(D.ex[0]) - x.x(), riy = ld(D.ex[1]) - x.y(), riz = ld(D.ex[2]) - x.z();
+      const Block rjx = ld(D.ex[3]) - x.x(), rjy = ld(D.ex[4]) - x.y(), rjz = ld(D.ex[5]) - x.z();
       const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
       const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
-      const Block len = ld(elen_), s = ri + rj;
+      const Block len = ld(D.elen), s = ri + rj;
       const Block L = ((s + len) / (s - len)).log();
-      const Block Exx = ld(E_[0]), Eyy = ld(E_[1]), Ezz = ld(E_[2]), Exy = ld(E_[3]), Exz = ld(E_[4]),
-                  Eyz = ld(E_[5]);
+      const Block Exx = ld(D.E[0]), Eyy = ld(D.E[1]), Ezz = ld(D.E[2]), Exy = ld(D.E[3]), Exz = ld(D.E[4]),
+                  Eyz = ld(D.E[5]);
       const Block Erx = Exx * rix + Exy * riy + Exz * riz;
       const Block Ery = Exy * rix + Eyy * riy + Eyz * riz;
       const Block Erz = Exz * rix + Eyz * riy + Ezz * riz;
@@ -132,13 +134,13 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
       ax -= Erx * L, ay -= Ery * L, az -= Erz * L;
       hxx += Exx * L, hyy += Eyy * L, hzz += Ezz * L, hxy += Exy * L, hxz += Exz * L, hyz += Eyz * L;
     }
-    const size_t nf_blocks = fx_[0].size() / B;
+    const size_t nf_blocks = D.fx[0].size() / B;
     for (size_t b = 0; b < nf_blocks; ++b) {
       const size_t o = b * B;
       auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
       const Block w = omega_block(x, b);
-      const Block nx = ld(fn_[0]), ny = ld(fn_[1]), nz = ld(fn_[2]);
-      const Block d = nx * (ld(fx_[0]) - x.x()) + ny * (ld(fx_[1]) - x.y()) + nz * (ld(fx_[2]) - x.z());
+      const Block nx = ld(D.fn[0]), ny = ld(D.fn[1]), nz = ld(D.fn[2]);
+      const Block d = nx * (ld(D.fx[0]) - x.x()) + ny * (ld(D.fx[1]) - x.y()) + nz * (ld(D.fx[2]) - x.z());
       const Block dw = d * w;
       u -= d * dw;
       ax += nx * dw, ay += ny * dw, az += nz * dw;
@@ -191,6 +193,12 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
           first_face[key(i, j)] = static_cast<int>(f);
       }
     ne_ = static_cast<int>(edges.size());
+    auto data = std::make_shared<Data>();
+    auto& ex_ = data->ex;
+    auto& elen_ = data->elen;
+    auto& E_ = data->E;
+    auto& fx_ = data->fx;
+    auto& fn_ = data->fn;
     const size_t ne_pad = (edges.size() + B - 1) / B * B, nf_pad = (F.size() + B - 1) / B * B;
     for (int k = 0; k < 6; ++k) ex_[k].assign(ne_pad, S(V[0](k % 3)));  // padding: a zero-length edge at V0
     elen_.assign(ne_pad, S(0));
@@ -216,14 +224,16 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
         for (int k = 0; k < 3; ++k) fx_[3 * c + k][f] = S(V[F[f][c]](k));
         fn_[c][f] = S(normal[f](c));
       }
+    d_ = std::move(data);
   }
 
   Block omega_block(const Vec3<S>& x, size_t b) const noexcept {
+    const Data& D = *d_;
     const size_t o = b * B;
     auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-    const Block ax = ld(fx_[0]) - x.x(), ay = ld(fx_[1]) - x.y(), az = ld(fx_[2]) - x.z();
-    const Block bx = ld(fx_[3]) - x.x(), by = ld(fx_[4]) - x.y(), bz = ld(fx_[5]) - x.z();
-    const Block cx = ld(fx_[6]) - x.x(), cy = ld(fx_[7]) - x.y(), cz = ld(fx_[8]) - x.z();
+    const Block ax = ld(D.fx[0]) - x.x(), ay = ld(D.fx[1]) - x.y(), az = ld(D.fx[2]) - x.z();
+    const Block bx = ld(D.fx[3]) - x.x(), by = ld(D.fx[4]) - x.y(), bz = ld(D.fx[5]) - x.z();
+    const Block cx = ld(D.fx[6]) - x.x(), cy = ld(D.fx[7]) - x.y(), cz = ld(D.fx[8]) - x.z();
     const Block ra = (ax * ax + ay * ay + az * az).sqrt();
     const Block rb = (bx * bx + by * by + bz * bz).sqrt();
     const Block rc = (cx * cx + cy * cy + cz * cz).sqrt();
@@ -233,15 +243,20 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     return 2 * detail::atan2_array(num, den);
   }
 
+  // The precomputed mesh tables, immutable and shared: copies of a Polyhedron (e.g. inside a gravity Model)
+  // cost no allocation.
+  struct Data {
+    std::array<std::vector<S>, 6> ex;  // edge endpoints i (x, y, z), j (x, y, z)
+    std::vector<S> elen;
+    std::array<std::vector<S>, 6> E;   // edge dyads xx, yy, zz, xy, xz, yz
+    std::array<std::vector<S>, 9> fx;  // face corners a, b, c
+    std::array<std::vector<S>, 3> fn;  // face unit normals
+  };
   double volume_ = 0;
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
   S G_rho_ = S(0);
   int nv_ = 0, nf_ = 0, ne_ = 0;
-  std::array<std::vector<S>, 6> ex_;  // edge endpoints i (x, y, z), j (x, y, z)
-  std::vector<S> elen_;
-  std::array<std::vector<S>, 6> E_;   // edge dyads xx, yy, zz, xy, xz, yz
-  std::array<std::vector<S>, 9> fx_;  // face corners a, b, c
-  std::array<std::vector<S>, 3> fn_;  // face unit normals
+  std::shared_ptr<const Data> d_;
 };
 
 }  // namespace tse3gnc::gravity

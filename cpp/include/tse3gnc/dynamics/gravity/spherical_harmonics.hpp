@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -70,6 +71,11 @@ class SphericalHarmonics : public FieldBase<SphericalHarmonics<S, Nmax>, S> {
     mu_ = mu;
     R_ = r_ref;
     N_ = N;
+    auto t = std::make_shared<Tables>();
+    auto& C_ = t->C;
+    auto& S_ = t->Sn;
+    auto& ka_ = t->ka;
+    auto& kb_ = t->kb;
     C_.assign(static_cast<size_t>(idx(N, N) + 1), S(0));
     S_.assign(C_.size(), S(0));
     for (int n = 0; n <= N; ++n)
@@ -87,6 +93,7 @@ class SphericalHarmonics : public FieldBase<SphericalHarmonics<S, Nmax>, S> {
         ka_[static_cast<size_t>(idx(n, m))] = S(2 * n - 1) / S(n - m);
         kb_[static_cast<size_t>(idx(n, m))] = S(n + m - 1) / S(n - m);
       }
+    t_ = std::move(t);
   }
 
   S mu() const noexcept { return mu_; }
@@ -97,12 +104,13 @@ class SphericalHarmonics : public FieldBase<SphericalHarmonics<S, Nmax>, S> {
   bool inside(const Vec3<S>& x_B) const noexcept { return x_B.squaredNorm() < R_ * R_; }
 
   /// Unnormalized coefficients (the stored form).
-  S C(int n, int m) const noexcept { return C_[static_cast<size_t>(idx(n, m))]; }
-  S Sc(int n, int m) const noexcept { return S_[static_cast<size_t>(idx(n, m))]; }
+  S C(int n, int m) const noexcept { return t_->C[static_cast<size_t>(idx(n, m))]; }
+  S Sc(int n, int m) const noexcept { return t_->Sn[static_cast<size_t>(idx(n, m))]; }
 
   void evaluate(const Vec3<S>& x, S* U, Vec3<S>* a, Mat3<S>* H) const noexcept {
     using std::sqrt;
     const int N = N_;
+    const std::vector<S>&C_ = t_->C, &S_ = t_->Sn, &ka_ = t_->ka, &kb_ = t_->kb;
     const int top = N + (H ? 2 : (a ? 1 : 0));
     std::array<S, kTri> V, W;
     const S r2 = x.squaredNorm();
@@ -207,7 +215,12 @@ class SphericalHarmonics : public FieldBase<SphericalHarmonics<S, Nmax>, S> {
  private:
   S mu_ = S(1), R_ = S(1);
   int N_ = 0;
-  std::vector<S> C_, S_, ka_, kb_;
+  // Coefficients (unnormalized, packed) and recursion factors: immutable and shared, so copies (e.g. inside a
+  // gravity Model) cost no allocation.
+  struct Tables {
+    std::vector<S> C, Sn, ka, kb;
+  };
+  std::shared_ptr<const Tables> t_;
 };
 
 }  // namespace tse3gnc::gravity
