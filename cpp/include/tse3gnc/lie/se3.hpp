@@ -2,8 +2,8 @@
 //
 // Tangent vectors xi = [Theta; rho] and twists V = [omega; v]: rotation first.
 // xi^ = [Theta^ rho; 0 0];  exp(xi) = (exp(Theta), J_l(Theta) rho).
-// Ad_g = [R 0; t^R R];  ad_xi = [Theta^ 0; rho^ Theta^];  ad*_xi = ad_xi^T (paper Eq. 13; Eq. 14's signs are wrong).
-// J_l(xi) = sum_n ad_xi^n/(n+1)! = [J_l(Theta) 0; Q(Theta, rho) J_l(Theta)];  J_r(xi) = J_l(-xi).
+// Ad_g = [R 0; t^R R];  ad_xi = [Theta^ 0; rho^ Theta^];  ad*_xi = ad_xi^T (paper Eq. 13; Eq. 14's signs are
+// wrong). J_l(xi) = sum_n ad_xi^n/(n+1)! = [J_l(Theta) 0; Q(Theta, rho) J_l(Theta)];  J_r(xi) = J_l(-xi).
 #pragma once
 
 #include "tse3gnc/lie/so3.hpp"
@@ -80,8 +80,8 @@ inline Pose<S> exp(const Vec6<S>& xi) noexcept {
 /// log(g) = [Theta; J_l(Theta)^-1 t], Theta = log(R) with angle in [0, pi].
 template <class S>
 inline Vec6<S> log(const Pose<S>& g) noexcept {
-  const Vec3<S> th = so3::log<S>(g.R);
-  const S d = lie_detail::coeff_dinv(th.squaredNorm());
+  S d;
+  const Vec3<S> th = so3::detail::log_impl<S, true>(g.R, &d);
   const Vec3<S> tt = th.cross(g.t);
   Vec6<S> xi;
   xi.template head<3>() = th;

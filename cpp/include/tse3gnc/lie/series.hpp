@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "tse3gnc/conventions.hpp"
 
@@ -38,15 +39,19 @@ inline S horner(S x, const long double (&c)[N]) noexcept {
   return acc;
 }
 
-constexpr long double one(int) { return 1.0L; }
-constexpr long double kplus1(int k) { return static_cast<long double>(k + 1); }
+constexpr long double one(int) {
+  return 1.0L;
+}
+constexpr long double kplus1(int k) {
+  return static_cast<long double>(k + 1);
+}
 
 // 12 terms: at t^2 = 0.25 the 13th term of the slowest series is below 1e-24 relative.
-inline constexpr AltSeries<12, long double (*)(int)> kSinc(1, one);    // sin t / t
-inline constexpr AltSeries<12, long double (*)(int)> kCosc(2, one);    // (1 - cos t)/t^2
-inline constexpr AltSeries<12, long double (*)(int)> kC1(3, one);      // (t - sin t)/t^3
-inline constexpr AltSeries<12, long double (*)(int)> kC2(4, one);      // (t^2 + 2 cos t - 2)/(2 t^4)
-inline constexpr AltSeries<12, long double (*)(int)> kC3(5, kplus1);   // (2t - 3 sin t + t cos t)/(2 t^5)
+inline constexpr AltSeries<12, long double (*)(int)> kSinc(1, one);   // sin t / t
+inline constexpr AltSeries<12, long double (*)(int)> kCosc(2, one);   // (1 - cos t)/t^2
+inline constexpr AltSeries<12, long double (*)(int)> kC1(3, one);     // (t - sin t)/t^3
+inline constexpr AltSeries<12, long double (*)(int)> kC2(4, one);     // (t^2 + 2 cos t - 2)/(2 t^4)
+inline constexpr AltSeries<12, long double (*)(int)> kC3(5, kplus1);  // (2t - 3 sin t + t cos t)/(2 t^5)
 
 // (1 - (t/2) cot(t/2)) / t^2 = sum_{n>=1} -(-1)^n B_2n t^(2n-2) / (2n)!, Bernoulli numbers B_2n.
 inline constexpr long double kDinv[12] = {
@@ -67,8 +72,8 @@ inline constexpr long double kDinv[12] = {
 /// sin t / t and (1 - cos t)/t^2 from t^2 (no cancellation in the closed forms; series only near 0).
 template <class S>
 inline void sinc_cosc(S t2, S& a, S& b) noexcept {
-  using std::sin;
   using std::cos;
+  using std::sin;
   using std::sqrt;
   if (t2 < static_cast<S>(tol::exp_series * tol::exp_series)) {
     a = horner(t2, kSinc.c);
@@ -78,8 +83,8 @@ inline void sinc_cosc(S t2, S& a, S& b) noexcept {
     const S h = t / 2;
     const S sh = sin(h), ch = cos(h);
     const S sinch = sh / h;
-    a = sinch * ch;          // sin t / t = sin(h) cos(h) / h
-    b = sinch * sinch / 2;   // (1 - cos t)/t^2 = 2 sin^2(h) / t^2
+    a = sinch * ch;         // sin t / t = sin(h) cos(h) / h
+    b = sinch * sinch / 2;  // (1 - cos t)/t^2 = 2 sin^2(h) / t^2
   }
 }
 
@@ -107,13 +112,46 @@ inline S coeff_c3(S t2, S b, S c1) noexcept {
 /// (1 - (t/2) cot(t/2)) / t^2, the K^2 coefficient of the inverse Jacobians.
 template <class S>
 inline S coeff_dinv(S t2) noexcept {
-  using std::sin;
   using std::cos;
+  using std::sin;
   using std::sqrt;
   if (t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)) return horner(t2, kDinv);
   const S t = sqrt(t2);
   const S h = t / 2;
   return (1 - h * cos(h) / sin(h)) / t2;
+}
+
+/// atan2(y, x) for y >= 0, x >= 0 (a half angle in [0, pi/2]), without a library call: glibc's correctly
+/// rounded atan2 costs ~25 ns here, half of the whole SO(3) log. The ratio min/max is reduced to
+/// |u| <= tan(pi/16) around one of 0, pi/8, pi/4 (u = (a - c b)/(b + c a), c = tan(j pi/8), one division),
+/// then atan(u) = u P(u^2) with the Taylor series to u^24 (truncation < 2e-17 relative), evaluated by
+/// Estrin's scheme for a short dependency chain. Extended types fall back to std::atan2.
+template <class S>
+inline S atan2_pos(S y, S x) noexcept {
+  if constexpr (!std::is_same_v<S, double> && !std::is_same_v<S, float>) {
+    using std::atan2;
+    return atan2(y, x);
+  } else {
+    const bool swap = y > x;
+    const S a = swap ? x : y;                              // min
+    const S b = swap ? y : x;                              // max
+    const S t1 = static_cast<S>(0.19891236737965800691L);  // tan(pi/16)
+    const S t3 = static_cast<S>(0.66817863791929891999L);  // tan(3 pi/16)
+    const int j = (a > t1 * b) + (a > t3 * b);
+    const S c = j == 0 ? S(0) : (j == 1 ? static_cast<S>(0.41421356237309504880L) : S(1));  // tan(j pi/8)
+    const S off = static_cast<S>(j) * static_cast<S>(0.39269908169872415481L);              // j pi/8
+    const S u = (a - c * b) / (b + c * a);  // no std::fma: a library call without -mfma
+    const S z = u * u, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    constexpr S k[13] = {S(1),          S(-1.0L / 3),  S(1.0L / 5),   S(-1.0L / 7), S(1.0L / 9),
+                         S(-1.0L / 11), S(1.0L / 13),  S(-1.0L / 15), S(1.0L / 17), S(-1.0L / 19),
+                         S(1.0L / 21),  S(-1.0L / 23), S(1.0L / 25)};
+    const S q0 = (k[0] + k[1] * z) + (k[2] + k[3] * z) * z2;
+    const S q1 = (k[4] + k[5] * z) + (k[6] + k[7] * z) * z2;
+    const S q2 = (k[8] + k[9] * z) + (k[10] + k[11] * z) * z2;
+    const S p = (q0 + q1 * z4) + (q2 + k[12] * z4) * z8;
+    const S r = off + u * p;  // atan(a / b) in [0, pi/4]
+    return swap ? static_cast<S>(1.57079632679489661923L) - r : r;
+  }
 }
 
 }  // namespace tse3gnc::lie_detail

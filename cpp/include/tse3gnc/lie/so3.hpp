@@ -51,32 +51,70 @@ inline Mat3<S> exp(const Vec3<S>& theta) noexcept {
   return R;
 }
 
-/// Unit quaternion (w, x, y, z) with w >= 0 from a rotation matrix, Shepperd's method: the largest of
-/// the four candidates is taken from the diagonal, so no branch loses precision (near 0 nor near pi).
+namespace detail {
+
+/// A positive multiple c q of the unit quaternion q = (w, x, y, z) of R, with w of either sign, by
+/// Shepperd's method without branches: 4 q q^T is assembled from R, and its column k with the largest
+/// diagonal entry d_k = 4 q_k^2 (>= 1, since the four sum to 4) is c q with c = 4 q_k > 0. Choosing the
+/// largest keeps full precision near 0 and near pi; the selection is a data-dependent index, not a branch,
+/// so random rotations cost no mispredictions. Also returns d_k, so q = col / (2 sqrt(d_k)).
+template <class S>
+inline Eigen::Matrix<S, 4, 1> scaled_quaternion(const Mat3<S>& R, S& dk) noexcept {
+  const S r00 = R(0, 0), r11 = R(1, 1), r22 = R(2, 2);
+  const S d[4] = {1 + r00 + r11 + r22, 1 + r00 - r11 - r22, 1 - r00 + r11 - r22, 1 - r00 - r11 + r22};
+  const S s0 = R(2, 1) - R(1, 2), s1 = R(0, 2) - R(2, 0), s2 = R(1, 0) - R(0, 1);
+  const S p0 = R(0, 1) + R(1, 0), p1 = R(0, 2) + R(2, 0), p2 = R(1, 2) + R(2, 1);
+  const S col[4][4] = {{d[0], s0, s1, s2}, {s0, d[1], p0, p1}, {s1, p0, d[2], p2}, {s2, p1, p2, d[3]}};
+  int k = 0;
+  k = d[1] > d[k] ? 1 : k;
+  k = d[2] > d[k] ? 2 : k;
+  k = d[3] > d[k] ? 3 : k;
+  dk = d[k];
+  return Eigen::Matrix<S, 4, 1>(col[k][0], col[k][1], col[k][2], col[k][3]);
+}
+
+/// Rotation vector of R and, for the SE(3) log, the coefficient (1 - (t/2)cot(t/2))/t^2 of J_l^-1,
+/// which reuses the quaternion (cot(t/2) = w/n) instead of evaluating sin and cos again.
+template <class S, bool kWantDinv>
+inline Vec3<S> log_impl(const Mat3<S>& R, S* dinv) noexcept {
+  using std::abs;
+  using std::sqrt;
+  S dk;
+  const Eigen::Matrix<S, 4, 1> q = scaled_quaternion(R, dk);
+  // Flip to w >= 0 (angle in [0, pi]); the log is invariant under positive scaling of (w, v).
+  const S w = abs(q(0));
+  const Vec3<S> v = q(0) < 0 ? Vec3<S>(-q.template tail<3>()) : Vec3<S>(q.template tail<3>());
+  const S n2 = v.squaredNorm();
+  const S w2 = w * w;
+  if (n2 < static_cast<S>(tol::log_series * tol::log_series) * w2) {
+    // atan2(n, w)/n = (1/w)(1 - x^2/3 + ...), x = n/w < 1e-8: the next term is below 1e-32.
+    const Vec3<S> th = (S(2) / w) * (1 - n2 / (3 * w2)) * v;
+    if (kWantDinv) *dinv = lie_detail::horner(th.squaredNorm(), lie_detail::kDinv);
+    return th;
+  }
+  const S n = sqrt(n2);
+  const S h = lie_detail::atan2_pos(n, w);  // half the angle
+  const S inv_n = 1 / n;
+  const Vec3<S> th = (S(2) * h * inv_n) * v;
+  if (kWantDinv) {
+    const S t2 = 4 * h * h;
+    *dinv = t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)
+                ? lie_detail::horner(t2, lie_detail::kDinv)
+                : (1 - h * w * inv_n) / t2;
+  }
+  return th;
+}
+
+}  // namespace detail
+
+/// Unit quaternion (w, x, y, z) with w >= 0 from a rotation matrix (Shepperd's method, see detail::).
 template <class S>
 inline Eigen::Matrix<S, 4, 1> to_quaternion(const Mat3<S>& R) noexcept {
   using std::sqrt;
-  const S tr = R(0, 0) + R(1, 1) + R(2, 2);
-  Eigen::Matrix<S, 4, 1> q;
-  if (tr >= R(0, 0) && tr >= R(1, 1) && tr >= R(2, 2)) {
-    const S w = sqrt(std::max(S(0), 1 + tr)) / 2;
-    const S f = S(1) / (4 * w);
-    q << w, (R(2, 1) - R(1, 2)) * f, (R(0, 2) - R(2, 0)) * f, (R(1, 0) - R(0, 1)) * f;
-  } else if (R(0, 0) >= R(1, 1) && R(0, 0) >= R(2, 2)) {
-    const S x = sqrt(std::max(S(0), 1 + R(0, 0) - R(1, 1) - R(2, 2))) / 2;
-    const S f = S(1) / (4 * x);
-    q << (R(2, 1) - R(1, 2)) * f, x, (R(0, 1) + R(1, 0)) * f, (R(0, 2) + R(2, 0)) * f;
-  } else if (R(1, 1) >= R(2, 2)) {
-    const S y = sqrt(std::max(S(0), 1 - R(0, 0) + R(1, 1) - R(2, 2))) / 2;
-    const S f = S(1) / (4 * y);
-    q << (R(0, 2) - R(2, 0)) * f, (R(0, 1) + R(1, 0)) * f, y, (R(1, 2) + R(2, 1)) * f;
-  } else {
-    const S z = sqrt(std::max(S(0), 1 - R(0, 0) - R(1, 1) + R(2, 2))) / 2;
-    const S f = S(1) / (4 * z);
-    q << (R(1, 0) - R(0, 1)) * f, (R(0, 2) + R(2, 0)) * f, (R(1, 2) + R(2, 1)) * f, z;
-  }
-  if (q(0) < 0) q = -q;
-  return q;
+  S dk;
+  const Eigen::Matrix<S, 4, 1> c = detail::scaled_quaternion(R, dk);
+  const S f = (c(0) < 0 ? S(-1) : S(1)) / (2 * sqrt(dk));
+  return c * f;
 }
 
 /// Rotation matrix of a unit quaternion (w, x, y, z).
@@ -93,18 +131,7 @@ inline Mat3<S> from_quaternion(const Eigen::Matrix<S, 4, 1>& q) noexcept {
 /// Rotation vector of R, angle in [0, pi]; accurate near 0 and near pi (quaternion/atan2 form).
 template <class S>
 inline Vec3<S> log(const Mat3<S>& R) noexcept {
-  using std::atan2;
-  using std::sqrt;
-  const Eigen::Matrix<S, 4, 1> q = to_quaternion(R);
-  const Vec3<S> v = q.template tail<3>();
-  const S n2 = v.squaredNorm();
-  const S w = q(0);
-  if (n2 < static_cast<S>(tol::log_series * tol::log_series)) {
-    // atan2(n, w)/n = (1/w)(1 - n^2/(3 w^2)); here w ~ 1.
-    return (S(2) / w) * (1 - n2 / (3 * w * w)) * v;
-  }
-  const S n = sqrt(n2);
-  return (S(2) * atan2(n, w) / n) * v;
+  return detail::log_impl<S, false>(R, nullptr);
 }
 
 /// Left Jacobian J_l = I + (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2.

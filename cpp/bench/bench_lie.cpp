@@ -1,0 +1,59 @@
+// Lie-group benchmarks: ns per call of SE(3) exp/log, SO(3) exp/log and the SE(3) left Jacobian.
+// Inputs cycle through a pre-generated array (rotation angles spread over [0, pi), so every branch of the
+// small-angle switches is visited in proportion) so the compiler cannot hoist the computation out of the
+// loop.
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "bench.hpp"
+#include "tse3gnc/lie/se3.hpp"
+
+namespace {
+
+using namespace tse3gnc;
+constexpr std::size_t kN = 1024;  // power of two: the index wraps with a mask
+
+}  // namespace
+
+int main() {
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> ang(0.0, M_PI);
+  std::vector<Vec6<double>> xi(kN);
+  std::vector<se3::Pose<double>> g(kN);
+  std::vector<Mat3<double>> R(kN);
+  for (std::size_t i = 0; i < kN; ++i) {
+    const Vec3<double> e = Vec3<double>(n01(rng), n01(rng), n01(rng)).normalized();
+    xi[i] << ang(rng) * e, 10.0 * n01(rng), 10.0 * n01(rng), 10.0 * n01(rng);
+    g[i] = se3::exp<double>(xi[i]);
+    R[i] = g[i].R;
+  }
+  std::size_t i = 0;
+  const long iters = 2000000;
+
+  bench::report("se3_exp",
+                bench::ns_per_call([&] { bench::keep(se3::exp<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_log",
+                bench::ns_per_call([&] { bench::keep(se3::log<double>(g[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report(
+      "so3_exp",
+      bench::ns_per_call([&] { bench::keep(so3::exp<double>(Vec3<double>(xi[i++ & (kN - 1)].head<3>()))); },
+                         iters),
+      "ns");
+  bench::report("so3_log",
+                bench::ns_per_call([&] { bench::keep(so3::log<double>(R[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report(
+      "se3_left_jacobian",
+      bench::ns_per_call([&] { bench::keep(se3::left_jacobian<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report(
+      "se3_left_jacobian_inv",
+      bench::ns_per_call([&] { bench::keep(se3::left_jacobian_inv<double>(xi[i++ & (kN - 1)])); }, iters),
+      "ns");
+  bench::report("se3_adjoint",
+                bench::ns_per_call([&] { bench::keep(se3::adjoint<double>(g[i++ & (kN - 1)])); }, iters),
+                "ns");
+  // A loop with nothing but the indexing and the keep, to show the harness overhead.
+  bench::report("loop_overhead", bench::ns_per_call([&] { bench::keep(xi[i++ & (kN - 1)]); }, iters), "ns");
+  return 0;
+}
