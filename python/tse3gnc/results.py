@@ -35,6 +35,10 @@ SUMMARY_KEYS = (
     "peak_torque_Nm",
     "delta_v_mps",
     "wall_s",
+    "termination",
+    "collided",
+    "t_collision_s",
+    "min_surface_level",
 )
 
 #: Estimation statistics (3-sigma fraction, RMS, NEES) skip the first seconds of the run.
@@ -74,7 +78,8 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
     late = t >= 0.5 * t[-1]
     after = t >= min(STATS_AFTER_S, 0.5 * t[-1])
     err, sig = data["err"], data["sigma"]
-    use_filter = nav == "ukf"
+    # The filter runs in both nav modes (with nav = truth the controller just does not use it).
+    use_filter = True
     if use_filter:
         inside = np.abs(err[after]) <= 3.0 * sig[after]
         frac = float(inside.mean())
@@ -115,7 +120,19 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
         "peak_torque_Nm": float(torque.max()),
         "delta_v_mps": float(np.sum(force[:-1] * dt) / mass),
         "wall_s": float(data["wall_s"]),
+        "termination": str(data.get("termination", "completed")),
+        "collided": bool(data.get("collided", False)),
+        "t_collision_s": _first_time(t, data.get("surface_level"), 1.0),
+        "min_surface_level": _none_if_nan(float(np.min(data["surface_level"]))) if "surface_level" in data else None,
     }
+
+
+def _first_time(t: np.ndarray, level: np.ndarray | None, threshold: float) -> float | None:
+    """First sample time with level < threshold (the truth inside the body's ellipsoid), None if never."""
+    if level is None:
+        return None
+    idx = np.nonzero(level < threshold)[0]
+    return float(t[idx[0]]) if idx.size else None
 
 
 def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:

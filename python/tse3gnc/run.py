@@ -83,6 +83,7 @@ def sim_config(scenario: Scenario, seed: int = 0, nav: str | None = None) -> dic
         "duration": float(cfg["duration_s"]),
         "truth_dt": float(cfg["truth_dt_s"]),
         "filter_dt": float(cfg["filter_dt_s"]),
+        "stop_on_collision": cfg["on_collision"] == "stop",
         "mass": float(cfg["spacecraft"]["mass_kg"]),
         "inertia": np.asarray(cfg["spacecraft"]["inertia_kgm2"], dtype=float),
         "gravity": grav,
@@ -152,6 +153,8 @@ def _postprocess(raw: dict[str, Any], cfg: dict[str, Any]) -> dict[str, np.ndarr
     data["semi_axes"] = np.asarray([cfg["gravity"]["a"], cfg["gravity"]["b"], cfg["gravity"]["c"]])
     data["mode"] = np.asarray(cfg["guidance_mode"])
     data["wall_s"] = np.asarray(float(raw["wall_s"]))
+    data["termination"] = np.asarray(str(raw["termination"]))
+    data["collided"] = np.asarray(bool(raw["collided"]))
     return data
 
 

@@ -77,6 +77,7 @@ _SCHEMA: dict[str, list[_Key]] = {
         _Key("duration_s", "float", check=_pos, expect="> 0"),
         _Key("truth_dt_s", "float", check=_pos, expect="> 0"),
         _Key("filter_dt_s", "float", check=_pos, expect="> 0"),
+        _Key("on_collision", "str", required=False, default="stop", choices=("stop", "flag")),
     ],
     "body": [
         _Key("name", "str", required=False, default="body"),
