@@ -8,7 +8,8 @@
 //   v_{k+1} = v_k + h/(2m) (F_k + F_{k+1})
 // M and F are the gravity wrench at (t_k, x_k) and (t_{k+1}, x_{k+1}) plus the control wrench, held over the
 // step. The map is symplectic (a kick-drift-kick splitting whose drift is the discrete free rigid body), so
-// R stays in SO(3) to round-off and the energy (the Jacobi integral when the field spins) has no drift.
+// R stays in SO(3) (to round-off, with a Newton-Schulz polish per step) and the energy (the Jacobi integral
+// when the field spins) has no drift.
 //
 // The implicit equation is solved in the Cayley parameter F = (I + f^)(I - f^)^-1, for which it reads
 //   G(f) = h Pi + h Pi x f + (h Pi . f) f - 2 J f = 0
@@ -58,6 +59,17 @@ inline bool lgvi_solve_rotation(const Mat3<S>& J, const Vec3<S>& hPi, Mat3<S>& F
 }
 
 namespace detail {
+/// One Newton-Schulz step towards the nearest rotation, R (3I - R^T R)/2: a round-off-level correction.
+/// Without it the orthogonality error of R random-walks (2e-13 after 1e6 steps) and, because v is stored in
+/// S, every step's v_N = R v, v = R^T v_N scales the velocity by R R^T != I: a systematic momentum drift.
+template <class S>
+inline Mat3<S> polish_rotation(const Mat3<S>& R) noexcept {
+  Mat3<S> E = R.transpose() * R;
+  E = -E;
+  E.diagonal().array() += S(3);
+  return R * E / S(2);
+}
+
 /// The gravity wrench at (t, R, r), or false if r lies in the field's invalid domain.
 template <class S, class Field>
 inline bool wrench_N(const Field& f, const RigidBody<S>& body, S spin_rate, S t, const Mat3<S>& R,
@@ -87,7 +99,7 @@ inline Status lgvi_step(const RigidBody<S>& body, const Field& f, detail::nd<S> 
   const Vec3<S> Pi = body.J * x.omega + (h / 2) * w0.template head<3>();
   Mat3<S> Fk;
   if (!lgvi_solve_rotation<S>(body.J, Vec3<S>(h * Pi), Fk)) return Status::not_converged;
-  const Mat3<S> R1 = x.R * Fk;
+  const Mat3<S> R1 = detail::polish_rotation<S>(x.R * Fk);
   const Vec3<S> r1 = x.r + h * vN + (h * h / (2 * m)) * F0;
   Vec6<S> w1;
   if (!detail::wrench_N(f, body, spin_rate, t + h, R1, r1, w1)) return Status::inside_body;

@@ -91,6 +91,7 @@ inline Status rkmk4_step(const RigidBody<S>& body, const Field& f, detail::nd<S>
   const Vec6<S> V1 = V0 + (h / 6) * (L1 + 2 * L2 + 2 * L3 + L4);
   State<S> y;
   pose_at(xi, y.R, y.r);
+  y.R = detail::polish_rotation<S>(y.R);
   y.omega = V1.template head<3>();
   y.v = V1.template tail<3>();
   if (!y.all_finite()) return Status::non_finite_input;
