@@ -9,4 +9,5 @@ void bind_dynamics(pybind11::module_ m);  // bindings/dynamics.cpp (gravity fiel
 void bind_filter(pybind11::module_ m);    // bindings/filter.cpp
 void bind_control(pybind11::module_ m);   // bindings/control.cpp (controller and guidance)
 void bind_sim(pybind11::module_ m);       // bindings/sim.cpp
+void bind_gravity_hifi(pybind11::module_ m);  // bindings/gravity_hifi.cpp (harmonics, polyhedron, SRP; on dynamics)
 }  // namespace tse3gnc
