@@ -177,7 +177,9 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
     }
     ds = xr.Dataset(coords={"time": data["t"], "axis": ["x", "y", "z"], "component": _COMPONENTS})
     for name, arr in data.items():
-        if not isinstance(arr, np.ndarray) or arr.ndim == 0 or name == "t":
+        if not isinstance(arr, np.ndarray) or arr.ndim == 0 or name == "t" or arr.shape[0] != len(data["t"]):
+            continue
+        if arr.dtype.kind not in "fiub":
             continue
         if arr.ndim == 1:
             dims: tuple[str, ...] = ("time",)
@@ -212,7 +214,14 @@ class Result:
     @property
     def dataset(self) -> Any:
         if self._dataset is None:
-            attrs = {"scenario": self.summary["scenario"], "seed": self.summary["seed"], "nav": self.summary["nav"]}
+            attrs = {
+                "scenario": self.summary["scenario"],
+                "seed": self.summary["seed"],
+                "nav": self.summary["nav"],
+                "semi_axes_m": [float(x) for x in self.data["semi_axes"]],
+                "conventions": "SI; R maps S to N; v, omega in S; tangent order [Theta, rho, omega, v]",
+                "summary": self.summary,
+            }
             self._dataset = to_dataset(self.data, attrs)
         return self._dataset
 
