@@ -78,7 +78,7 @@ Input get_input(py::handle obj, const char* name, const std::array<ssize_t, K>& 
     std::ostringstream os;
     os << "argument '" << name << "' must have shape (";
     for (std::size_t i = 0; i < K; ++i) os << (i ? ", " : "") << trail[i];
-    os << ") or a batch (..., ";
+    os << (K == 1 ? ",) or a batch (..., " : ") or a batch (..., ");
     for (std::size_t i = 0; i < K; ++i) os << (i ? ", " : "") << trail[i];
     os << "), got " << shape_of(in.nd, in.shape);
     throw py::value_error(os.str());
