@@ -36,7 +36,7 @@ def trajectory(result: Any, path: Path) -> None:
     key = "_r_body" if hover else "_r"
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
-    _ellipsoid(ax, np.asarray(d["semi_axes"]))
+    _ellipsoid(ax, np.asarray(d["semi_axes"]) / 1e3)
     tr, es, rf = d["true" + key] / 1e3, d["est" + key] / 1e3, d["ref" + key] / 1e3
     ax.plot(*tr.T, color="tab:blue", lw=1.2, label="true")
     ax.plot(*es.T, color="k", lw=0.4, alpha=0.5, label="filtered")
