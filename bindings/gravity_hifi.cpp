@@ -179,6 +179,15 @@ Poly make_poly(const gravity::TriMesh& m, const py::object& mu_obj, const py::ob
   return Poly::from_density(m, py_detail::positive(*density, "density"), py_detail::positive(G, "G"));
 }
 
+// A str or os.PathLike path.
+std::string fspath(const py::object& obj, const char* name) {
+  try {
+    return py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    throw py::type_error(std::string("argument '") + name + "' must be a str or os.PathLike path");
+  }
+}
+
 void require_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
@@ -258,7 +267,8 @@ void bind_gravity_hifi(py::module_ m) {
          "pi).")
       .def_static(
           "from_file",
-          [](const std::string& path, int max_degree) {
+          [](const py::object& path_obj, int max_degree) {
+            const std::string path = fspath(path_obj, "path");
             require_file(path);
             const gravity::ShCoefficients c = gravity::read_sh_file(path, max_degree);
             if (c.degree() > SH::max_degree)
@@ -289,7 +299,8 @@ void bind_gravity_hifi(py::module_ m) {
            "oriented and non-degenerate (ValueError naming the first problem).")
       .def_static(
           "from_file",
-          [](const std::string& path, py::object mu, py::object density, double G) {
+          [](const py::object& path_obj, py::object mu, py::object density, double G) {
+            const std::string path = fspath(path_obj, "path");
             require_file(path);
             return make_poly(gravity::read_mesh(path), mu, density, G);
           },
