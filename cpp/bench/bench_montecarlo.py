@@ -57,6 +57,10 @@ def throughput(scenario: Scenario, workers: int, runs: int, tmp: Path) -> float:
             wall = time.perf_counter() - t0
     finally:
         cluster.close()
+    # Busy fraction: the share of the workers' wall time spent inside runs. Unlike the runs/s ratio it does
+    # not depend on what else the machine runs, so it isolates the campaign's own overhead.
+    busy = sum(mc.load_run(p)["summary"]["worker_s"] for p in mc.finished_runs(out).values())
+    report(f"mc_worker_busy_fraction_{workers}_workers", 100.0 * busy / (workers * wall), "%")
     return runs / wall
 
 

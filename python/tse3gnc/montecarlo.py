@@ -215,6 +215,7 @@ def simulate(scenario: Scenario, seed: int, index: int, nav: str | None = None) 
     a campaign keeps (see the module doc). Deterministic in (scenario, seed, index, nav)."""
     from .run import sim_config
 
+    t0 = time.perf_counter()
     nav = _nav(scenario, nav)
     sim_seed, rng = run_seed(seed, index)
     cfg = sim_config(scenario, seed=sim_seed, nav=nav)
@@ -243,12 +244,11 @@ def simulate(scenario: Scenario, seed: int, index: int, nav: str | None = None) 
         "force": np.linalg.norm(u[:, 3:6], axis=1),
         "torque": np.linalg.norm(u[:, 0:3], axis=1),
         "nis_dof": np.asarray(len(np.atleast_1d(cfg["R_sigma"])), dtype=np.int64),
-        "summary": np.asarray(json.dumps(summary)),
     }
-    for k in ("dtheta", "dr", "domega", "dv", "inertia"):
+    for k in ("dtheta", "dr", "domega", "dv", "inertia", "mass", "mu", "c20", "c22"):
         out[f"disp_{k}"] = np.asarray(d[k], dtype=float)
-    for k in ("mass", "mu", "c20", "c22"):
-        out[f"disp_{k}"] = np.asarray(d[k], dtype=float)
+    summary["worker_s"] = time.perf_counter() - t0  # the whole run in the worker (wall_s: the C++ loop only)
+    out["summary"] = np.asarray(json.dumps(summary))
     return out
 
 
@@ -477,6 +477,7 @@ def campaign_statistics(
         "peak_force_N": _quantiles(s["peak_force_N"] for s in summaries),
         "peak_torque_Nm": _quantiles(s["peak_torque_Nm"] for s in summaries),
         "run_wall_s_mean": mean_of("wall_s"),
+        "run_worker_s_mean": mean_of("worker_s"),
     }
     if use_filter and nees is not None and nis is not None:
         with np.errstate(invalid="ignore"):
@@ -529,7 +530,9 @@ def _figures(folder: Path, summary: dict[str, Any], st: dict[str, np.ndarray], c
                 label=f"{100 * summary['band_level']:.0f} % chi-square band (dof {dof})",
             )
             ax.axhline(dof, color="k", lw=0.6, ls="--")
-            ax.set_yscale("log")
+            span = st[f"{name}_mean"][m]
+            if span.size and np.nanmax(span) > 10 * max(np.nanmin(span), 1e-300):
+                ax.set_yscale("log")  # an inconsistent transient spans decades; a consistent mean does not
             ax.set_ylabel(name.upper())
             ax.set_title(f"{name.upper()}: {100 * (frac or 0):.1f} % of samples inside the band", fontsize=9)
             ax.legend(fontsize=8, loc="upper right")

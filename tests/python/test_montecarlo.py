@@ -177,8 +177,8 @@ def _assert_same_runs(a: dict[int, dict], b: dict[int, dict]) -> None:
     for i in a:
         for k, v in a[i].items():
             if k == "summary":
-                sa = {x: y for x, y in v.items() if x != "wall_s"}
-                sb = {x: y for x, y in b[i][k].items() if x != "wall_s"}
+                sa = {x: y for x, y in v.items() if x not in ("wall_s", "worker_s")}
+                sb = {x: y for x, y in b[i][k].items() if x not in ("wall_s", "worker_s")}
                 assert sa == sb, (i, k)
             else:
                 np.testing.assert_array_equal(v, b[i][k], err_msg=f"run {i} {k}")
