@@ -20,6 +20,7 @@ option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${PROJ
 option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(TSE3GNC_BUILD_PYTHON "Build the pybind11 module tse3gnc._core" OFF)
 option(TSE3GNC_INSTALL "Install the headers and the CMake package" ${PROJECT_IS_TOP_LEVEL})
+option(TSE3GNC_NATIVE "Compile the Python module for this machine's CPU (-march=native)" OFF)
 option(TSE3GNC_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(TSE3GNC_TEST_FILTER "" CACHE STRING "Regex: build only the tests/cpp/test_*.cpp files whose name matches")
 
@@ -88,6 +89,9 @@ if(TSE3GNC_BUILD_PYTHON OR SKBUILD)
   target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
   target_link_libraries(_core PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
   target_compile_options(_core PRIVATE -O3)
+  if(TSE3GNC_NATIVE)
+    target_compile_options(_core PRIVATE -march=native)
+  endif()
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION tse3gnc)
     # The built-in scenarios travel with the package (tse3gnc/scenarios/*.toml and their data files).

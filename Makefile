@@ -32,7 +32,7 @@ venv: $(VENV)/.stamp
 # so a rebuild is incremental).
 py: sysdeps venv
 	@echo "== building and installing the Python package"
-	$(VPY) -m pip install -q --no-build-isolation --no-deps .
+	$(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON .
 
 cpp: sysdeps venv
 	cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=ON >/dev/null
