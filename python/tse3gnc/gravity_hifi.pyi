@@ -1,4 +1,6 @@
+from collections.abc import Mapping
 from os import PathLike
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -79,3 +81,7 @@ class SrpPlates:
     @property
     def num_facets(self) -> int: ...
     def wrench(self, R: ArrayLike, sun_dir: ArrayLike, distance: float = ...) -> NDArray[np.float64]: ...
+
+def field_from_config(
+    gravity: Mapping[str, Any], mu: float, base_dir: str | PathLike[str] | None = None
+) -> SphericalHarmonics | Polyhedron: ...

@@ -237,6 +237,7 @@ TEST(Polyhedron, ReadsObjAndPly) {
   EXPECT_NEAR(Poly::from_mu(read_mesh(obj), 1.0).volume(), 8.0, 1e-14);
   EXPECT_THROW(read_mesh(obj + ".stl"), std::invalid_argument);
   EXPECT_THROW(read_mesh(::testing::TempDir() + "/missing.obj"), std::invalid_argument);
+  EXPECT_NEAR(load_polyhedron(ply, 2.5).mu(), 2.5, 1e-15);
 }
 
 TEST(Polyhedron, Atan2ArrayIsAccurate) {

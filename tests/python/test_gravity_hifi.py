@@ -198,3 +198,16 @@ def test_srp_hand_cases():
         gh.SrpPlates([1.0, 2.0], [[1, 0, 0]], [[0, 0, 0]])
     with pytest.raises(ValueError, match="'area'"):
         gh.SrpCannonball(area=0.0)
+
+
+def test_field_from_scenario_gravity_table():
+    poly = gh.field_from_config(
+        {"model": "polyhedron", "file": "data/bennu_ellipsoid_1280.obj"}, MU, DATA.parent
+    )
+    assert isinstance(poly, gh.Polyhedron) and poly.mu == pytest.approx(MU, rel=1e-14)
+    sh = gh.field_from_config(
+        {"model": "spherical_harmonics", "file": str(DATA / "bennu_ellipsoid_sh4.txt")}, MU
+    )
+    assert isinstance(sh, gh.SphericalHarmonics) and sh.degree == 4
+    with pytest.raises(ValueError, match="file"):
+        gh.field_from_config({"model": "polyhedron"}, MU)

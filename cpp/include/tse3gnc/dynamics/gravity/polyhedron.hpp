@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -258,6 +259,13 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   int nv_ = 0, nf_ = 0, ne_ = 0;
   std::shared_ptr<const Data> d_;
 };
+
+/// The field of an OBJ/PLY mesh file with total GM = mu (a scenario's [gravity] model = "polyhedron").
+/// Throws std::invalid_argument on a missing/bad file or a mesh that fails check_mesh.
+template <class S = double>
+inline Polyhedron<S> load_polyhedron(const std::string& path, S mu) {
+  return Polyhedron<S>::from_mu(read_mesh(path), mu);
+}
 
 }  // namespace tse3gnc::gravity
 
