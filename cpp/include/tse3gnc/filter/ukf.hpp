@@ -28,6 +28,14 @@
 
 namespace tse3gnc::filter {
 
+/// A model may declare `static constexpr bool noise_is_retraction = true` when N == Q and its propagation
+/// applies the noise as a retraction of the noise-free result, f(x, u, w) = phi(f(x, u, 0), w). The UKF then
+/// adds Q exactly instead of propagating the 2Q noise sigma points (the same number, at half the cost).
+template <class M, class = void>
+struct noise_is_retraction : std::false_type {};
+template <class M>
+struct noise_is_retraction<M, std::enable_if_t<M::noise_is_retraction>> : std::bool_constant<M::N == M::Q> {};
+
 /// Weights of one sigma set of dimension n and spread alpha (Eq. 34; DESIGN 6).
 template <class S>
 struct SigmaWeights {
@@ -162,20 +170,27 @@ class Ukf {
     MatN P1 = wd_.wj * outer + wd_.mean_term(N) * (mean * mean.transpose());
 
     // Noise sigma points through f(x_hat, u, w_j), the state unperturbed (Eq. 40 corrected; 42, 45).
-    Eigen::Matrix<S, N, 1> sumq = VecN::Zero();
-    MatN outerq = MatN::Zero();
-    for (int j = 0; j < Q; ++j) {
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const VecQ w = (S(sgn) * wq_.sqrt_n_lambda) * LQ_.col(j);
-        const State xs = model_.propagate(x_, u, w, t_, dt, st);
-        if (st != Status::ok) return Status::rejected;
-        const VecN e = model_.lift(x_pred, xs);
-        sumq += e;
-        outerq.noalias() += e * e.transpose();
+    MatN Pn = P1;
+    if constexpr (noise_is_retraction<Model>::value) {
+      // f(x, u, w) = phi(f(x, u, 0), w): every noise sigma point lifts back to exactly w_j, so the sums of
+      // Eq. 42 and 45 give w_j sum_j w_j w_j^T = Q (mean zero by symmetry) without propagating them.
+      Pn += Q_;
+    } else {
+      VecN sumq = VecN::Zero();
+      MatN outerq = MatN::Zero();
+      for (int j = 0; j < Q; ++j) {
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+          const VecQ w = (S(sgn) * wq_.sqrt_n_lambda) * LQ_.col(j);
+          const State xs = model_.propagate(x_, u, w, t_, dt, st);
+          if (st != Status::ok) return Status::rejected;
+          const VecN e = model_.lift(x_pred, xs);
+          sumq += e;
+          outerq.noalias() += e * e.transpose();
+        }
       }
+      mean = wq_.wj * sumq;
+      Pn += wq_.wj * outerq + wq_.mean_term(Q) * (mean * mean.transpose());
     }
-    mean = wq_.wj * sumq;
-    MatN Pn = P1 + wq_.wj * outerq + wq_.mean_term(Q) * (mean * mean.transpose());
     if (!Pn.allFinite()) return Status::rejected;
     symmetrize(Pn);
     const bool repaired = repair(Pn);

@@ -1,0 +1,82 @@
+// The TSE(3) model of the navigation filter (DESIGN.md sections 5-6): state x = (g, V), 12-dimensional
+// tangent ordered [Theta, rho, omega, v] as the retraction
+//   phi(x, xi) = (g exp(xi_g^), V + xi_V),   phi^-1(x_hat, x) = [log(g_hat^-1 g); V - V_hat]
+// (the paper's Eq. 35-36; Eq. 36 has V_hat - V, which flips the pose-velocity cross-covariance).
+// Propagation: the dynamics' integrator over `substeps` equal substeps with the control wrench u = [M; F]
+// (in S) held, then the process noise on the right, (g exp(eta_g^), V + eta_V), once per filter step (Eq.
+// 21). Measurements: measurement.hpp (pose or se3_log), with an optional constant bias modelled in h (Eq.
+// 29).
+#pragma once
+
+#include "tse3gnc/dynamics/propagate.hpp"
+#include "tse3gnc/dynamics/state.hpp"
+#include "tse3gnc/filter/measurement.hpp"
+#include "tse3gnc/lie/se3.hpp"
+
+namespace tse3gnc::filter {
+
+/// phi(x, xi) = (g exp(xi_g^), V + xi_V).
+template <class S>
+inline State<S> tse3_retract(const State<S>& x, const Vec12<S>& xi) noexcept {
+  const se3::Pose<S> d = se3::exp<S>(Vec6<S>(xi.template head<6>()));
+  State<S> y;
+  y.R = x.R * d.R;
+  y.r = x.r + x.R * d.t;
+  y.omega = x.omega + xi.template segment<3>(6);
+  y.v = x.v + xi.template segment<3>(9);
+  return y;
+}
+
+/// phi^-1(x_hat, x) = [log(g_hat^-1 g); V - V_hat].
+template <class S>
+inline Vec12<S> tse3_lift(const State<S>& x_hat, const State<S>& x) noexcept {
+  const Mat3<S> Rt = x_hat.R.transpose();
+  const se3::Pose<S> d{Rt * x.R, Rt * (x.r - x_hat.r)};
+  Vec12<S> e;
+  e.template head<6>() = se3::log<S>(d);
+  e.template segment<3>(6) = x.omega - x_hat.omega;
+  e.template segment<3>(9) = x.v - x_hat.v;
+  return e;
+}
+
+template <class S, class Field>
+struct Tse3Model {
+  using Scalar = S;
+  using State = tse3gnc::State<S>;
+  using Input = Vec6<S>;  ///< control wrench u = [M; F] in S, held over the filter step
+  static constexpr int N = 12, Q = 12, M = 12;
+  /// f(x, u, w) = phi(f(x, u, 0), w): the UKF adds Q without propagating the noise sigma points (ukf.hpp).
+  static constexpr bool noise_is_retraction = true;
+
+  RigidBody<S> body{};
+  Field field{};
+  S spin_rate = S(0);
+  /// Default by measurement (DESIGN 5, issue 4): on Bennu's tumbling state over 0.1 s one RK4 step errs by
+  /// ~1e-6 rad, one LGVI step by ~4e-3 rad (above the process noise); the LGVI is for long truth runs.
+  dynamics::Method method = dynamics::Method::rkmk4;
+  int substeps = 1;
+  Measurement measurement = Measurement::pose;
+  Vec12<S> bias = Vec12<S>::Zero();  ///< constant measurement bias b: h(x) = h0(x) (+) b
+
+  State retract(const State& x, const Vec12<S>& xi) const noexcept { return tse3_retract<S>(x, xi); }
+  Vec12<S> lift(const State& x_hat, const State& x) const noexcept { return tse3_lift<S>(x_hat, x); }
+
+  /// f(x, u, w): the deterministic propagation over dt from time t, then the noise w on the right.
+  State propagate(const State& x, const Input& u, const Vec12<S>& w, S t, S dt,
+                  Status& status) const noexcept {
+    State y = x;
+    status = dynamics::propagate<S>(method, body, field, spin_rate, t, u, dt, substeps, y);
+    if (status != Status::ok) return x;
+    return tse3_retract<S>(y, w);
+  }
+
+  Vec12<S> predict_measurement(const State& x) const noexcept {
+    const Vec12<S> z = measure<S>(measurement, x);
+    return bias.isZero(S(0)) ? z : compose<S>(measurement, z, bias);
+  }
+  Vec12<S> residual(const Vec12<S>& z_meas, const Vec12<S>& z_pred) const noexcept {
+    return filter::residual<S>(measurement, z_meas, z_pred);
+  }
+};
+
+}  // namespace tse3gnc::filter
