@@ -233,4 +233,30 @@ TEST(LieAccuracy, JacobiansAgainstLongDoubleSeries) {
     EXPECT_LE(w->err, 1e-12);
 }
 
+// The inline atan2 of the log (series.hpp) against the long-double library atan2, over the whole quadrant
+// and at the reduction boundaries tan(pi/16), tan(3 pi/16) (both sides).
+TEST(LieAccuracy, InlineAtan2) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::pair<double, double>> yx;
+  for (int i = 0; i < 200000; ++i) yx.emplace_back(u(rng), u(rng));
+  for (double r : {0.19891236737965800691, 0.66817863791929891999, 1.0, 1e-300, 1e-12, 0.0}) {
+    for (double f : {1 - 1e-15, 1.0, 1 + 1e-15}) {
+      yx.emplace_back(r * f, 1.0);
+      yx.emplace_back(1.0, r * f);
+    }
+  }
+  double worst = 0;
+  for (const auto& [y, x] : yx) {
+    const ld ref = std::atan2(static_cast<ld>(y), static_cast<ld>(x));
+    const double got = lie_detail::atan2_pos(y, x);
+    if (ref != 0)
+      worst = std::max(worst, static_cast<double>(std::fabs((got - ref) / ref)));
+    else
+      EXPECT_EQ(got, 0.0);
+  }
+  std::printf("ACCURACY %-28s max rel err %.3e\n", "lie_detail::atan2_pos", worst);
+  EXPECT_LE(worst, 5e-16);  // a few ulps: one division, the offset sum and pi/2 - r
+}
+
 }  // namespace

@@ -78,14 +78,16 @@ inline Pose<S> exp(const Vec6<S>& xi) noexcept {
 }
 
 /// log(g) = [Theta; J_l(Theta)^-1 t], Theta = log(R) with angle in [0, pi].
+/// With Theta = s v (see so3::detail::log_parts): J_l^-1 t = t - (s/2) v x t + e v x (v x t).
 template <class S>
 inline Vec6<S> log(const Pose<S>& g) noexcept {
-  S d;
-  const Vec3<S> th = so3::detail::log_impl<S, true>(g.R, &d);
-  const Vec3<S> tt = th.cross(g.t);
+  Vec3<S> v;
+  S s, e;
+  so3::detail::log_parts<S, true>(g.R, v, s, e);
+  const Vec3<S> vt = v.cross(g.t);
   Vec6<S> xi;
-  xi.template head<3>() = th;
-  xi.template tail<3>() = g.t - tt / S(2) + d * th.cross(tt);
+  xi.template head<3>() = s * v;
+  xi.template tail<3>() = g.t - (s / 2) * vt + e * v.cross(vt);
   return xi;
 }
 

@@ -122,10 +122,11 @@ inline S coeff_dinv(S t2) noexcept {
 }
 
 /// atan2(y, x) for y >= 0, x >= 0 (a half angle in [0, pi/2]), without a library call: glibc's correctly
-/// rounded atan2 costs ~25 ns here, half of the whole SO(3) log. The ratio min/max is reduced to
-/// |u| <= tan(pi/16) around one of 0, pi/8, pi/4 (u = (a - c b)/(b + c a), c = tan(j pi/8), one division),
-/// then atan(u) = u P(u^2) with the Taylor series to u^24 (truncation < 2e-17 relative), evaluated by
-/// Estrin's scheme for a short dependency chain. Extended types fall back to std::atan2.
+/// rounded atan2 costs ~25 ns in the log's dependency chain, half of the whole SO(3) log. The ratio
+/// min/max is reduced to |u| <= tan(pi/16) around one of 0, pi/8, pi/4 (u = (a - c b)/(b + c a),
+/// c = tan(j pi/8), one division), then atan(u) = u P(u^2) with P the degree-7 Chebyshev fit of
+/// atan(sqrt z)/sqrt z on [0, tan^2(pi/16)] (mpmath.chebyfit at 40 digits, max error 9.4e-18),
+/// evaluated by Estrin's scheme for a short dependency chain. Extended types fall back to std::atan2.
 template <class S>
 inline S atan2_pos(S y, S x) noexcept {
   if constexpr (!std::is_same_v<S, double> && !std::is_same_v<S, float>) {
@@ -140,15 +141,14 @@ inline S atan2_pos(S y, S x) noexcept {
     const int j = (a > t1 * b) + (a > t3 * b);
     const S c = j == 0 ? S(0) : (j == 1 ? static_cast<S>(0.41421356237309504880L) : S(1));  // tan(j pi/8)
     const S off = static_cast<S>(j) * static_cast<S>(0.39269908169872415481L);              // j pi/8
-    const S u = (a - c * b) / (b + c * a);  // no std::fma: a library call without -mfma
-    const S z = u * u, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    constexpr S k[13] = {S(1),          S(-1.0L / 3),  S(1.0L / 5),   S(-1.0L / 7), S(1.0L / 9),
-                         S(-1.0L / 11), S(1.0L / 13),  S(-1.0L / 15), S(1.0L / 17), S(-1.0L / 19),
-                         S(1.0L / 21),  S(-1.0L / 23), S(1.0L / 25)};
-    const S q0 = (k[0] + k[1] * z) + (k[2] + k[3] * z) * z2;
-    const S q1 = (k[4] + k[5] * z) + (k[6] + k[7] * z) * z2;
-    const S q2 = (k[8] + k[9] * z) + (k[10] + k[11] * z) * z2;
-    const S p = (q0 + q1 * z4) + (q2 + k[12] * z4) * z8;
+    const S u = (a - c * b) / (b + c * a);  // no std::fma: it is a library call without -mfma
+    const S z = u * u, z2 = z * z, z4 = z2 * z2;
+    constexpr S k[8] = {S(0.9999999999999999906233519L),  S(-0.3333333333333029906543887L),
+                        S(0.199999999983872750647871L),   S(-0.1428571395873970617610825L),
+                        S(0.1111107849632789763618881L),  S(-0.09089137172696542708287215L),
+                        S(0.07638668630871697120227651L), S(-0.05809091408818539379945286L)};
+    const S p =
+        ((k[0] + k[1] * z) + (k[2] + k[3] * z) * z2) + ((k[4] + k[5] * z) + (k[6] + k[7] * z) * z2) * z4;
     const S r = off + u * p;  // atan(a / b) in [0, pi/4]
     return swap ? static_cast<S>(1.57079632679489661923L) - r : r;
   }

@@ -73,36 +73,38 @@ inline Eigen::Matrix<S, 4, 1> scaled_quaternion(const Mat3<S>& R, S& dk) noexcep
   return Eigen::Matrix<S, 4, 1>(col[k][0], col[k][1], col[k][2], col[k][3]);
 }
 
-/// Rotation vector of R and, for the SE(3) log, the coefficient (1 - (t/2)cot(t/2))/t^2 of J_l^-1,
-/// which reuses the quaternion (cot(t/2) = w/n) instead of evaluating sin and cos again.
-template <class S, bool kWantDinv>
-inline Vec3<S> log_impl(const Mat3<S>& R, S* dinv) noexcept {
+/// The rotation vector of R as s v, with v the vector part of the scaled quaternion (w >= 0, so the angle
+/// is in [0, pi]); for the SE(3) log also e = s^2 (1 - (t/2)cot(t/2))/t^2, the coefficient of
+/// v x (v x t) in J_l^-1 t, from the same quaternion (cot(t/2) = w/n) instead of a new sin and cos.
+/// Returning v and s separately lets the caller's cross products with v start before the atan is done.
+template <class S, bool kSe3>
+inline void log_parts(const Mat3<S>& R, Vec3<S>& v, S& s, S& e) noexcept {
   using std::abs;
   using std::sqrt;
   S dk;
   const Eigen::Matrix<S, 4, 1> q = scaled_quaternion(R, dk);
-  // Flip to w >= 0 (angle in [0, pi]); the log is invariant under positive scaling of (w, v).
+  // Flip to w >= 0; the log is invariant under positive scaling of (w, v).
   const S w = abs(q(0));
-  const Vec3<S> v = q(0) < 0 ? Vec3<S>(-q.template tail<3>()) : Vec3<S>(q.template tail<3>());
+  const S sign = q(0) < 0 ? S(-1) : S(1);
+  v = sign * q.template tail<3>();
   const S n2 = v.squaredNorm();
   const S w2 = w * w;
   if (n2 < static_cast<S>(tol::log_series * tol::log_series) * w2) {
     // atan2(n, w)/n = (1/w)(1 - x^2/3 + ...), x = n/w < 1e-8: the next term is below 1e-32.
-    const Vec3<S> th = (S(2) / w) * (1 - n2 / (3 * w2)) * v;
-    if (kWantDinv) *dinv = lie_detail::horner(th.squaredNorm(), lie_detail::kDinv);
-    return th;
+    s = (S(2) / w) * (1 - n2 / (3 * w2));
+    if (kSe3) e = lie_detail::horner(s * s * n2, lie_detail::kDinv) * (s * s);
+    return;
   }
   const S n = sqrt(n2);
   const S h = lie_detail::atan2_pos(n, w);  // half the angle
   const S inv_n = 1 / n;
-  const Vec3<S> th = (S(2) * h * inv_n) * v;
-  if (kWantDinv) {
+  s = 2 * h * inv_n;
+  if (kSe3) {
     const S t2 = 4 * h * h;
-    *dinv = t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)
-                ? lie_detail::horner(t2, lie_detail::kDinv)
-                : (1 - h * w * inv_n) / t2;
+    e = t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)
+            ? lie_detail::horner(t2, lie_detail::kDinv) * (s * s)
+            : (1 - h * w * inv_n) * (inv_n * inv_n);
   }
-  return th;
 }
 
 }  // namespace detail
@@ -131,7 +133,10 @@ inline Mat3<S> from_quaternion(const Eigen::Matrix<S, 4, 1>& q) noexcept {
 /// Rotation vector of R, angle in [0, pi]; accurate near 0 and near pi (quaternion/atan2 form).
 template <class S>
 inline Vec3<S> log(const Mat3<S>& R) noexcept {
-  return detail::log_impl<S, false>(R, nullptr);
+  Vec3<S> v;
+  S s, e;
+  detail::log_parts<S, false>(R, v, s, e);
+  return s * v;
 }
 
 /// Left Jacobian J_l = I + (1 - cos t)/t^2 K + (t - sin t)/t^3 K^2.
