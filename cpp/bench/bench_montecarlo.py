@@ -20,7 +20,7 @@ from pathlib import Path
 
 from distributed import Client, LocalCluster
 
-from tse3gnc import montecarlo as mc
+import tse3gnc.montecarlo as mc
 from tse3gnc.scenario import Scenario
 
 DISP = {
@@ -51,10 +51,9 @@ def throughput(scenario: Scenario, workers: int, runs: int, tmp: Path) -> float:
         with Client(cluster) as client:
             client.run(_warm)
             out = tmp / f"w{workers}"
-            t0 = time.perf_counter()
-            mc.montecarlo(scenario, runs, scheduler=cluster.scheduler_address, out=out, progress=False,
-                          figures=False)  # fmt: skip
-            wall = time.perf_counter() - t0
+            s = mc.montecarlo(scenario, runs, scheduler=cluster.scheduler_address, out=out, progress=False,
+                              figures=False)  # fmt: skip
+            wall = s["runs_s"]  # first task submitted to last run file written
     finally:
         cluster.close()
     # Busy fraction: the share of the workers' wall time spent inside runs. Unlike the runs/s ratio it does
@@ -76,10 +75,9 @@ def main() -> None:
     dur = scenario.config["duration_s"]
     tmp = Path(tempfile.mkdtemp(prefix="bench_mc_"))
     try:
-        t0 = time.perf_counter()
         n0 = max(5, args.runs // 10)
-        mc.montecarlo(scenario, n0, workers=0, out=tmp / "serial", progress=False, figures=False)
-        serial = n0 / (time.perf_counter() - t0)
+        s0 = mc.montecarlo(scenario, n0, workers=0, out=tmp / "serial", progress=False, figures=False)
+        serial = s0["runs_per_s"]
         report(f"mc_{args.scenario}_{dur:.0f}s_in_process", serial, "runs/s")
         r1 = throughput(scenario, 1, args.runs, tmp)
         report(f"mc_{args.scenario}_{dur:.0f}s_1_worker", r1, "runs/s")

@@ -28,6 +28,7 @@ import re
 import statistics
 import sys
 import time
+import types
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -580,9 +581,17 @@ def _figures(folder: Path, summary: dict[str, Any], st: dict[str, np.ndarray], c
 
 
 def _batches(pending: list[int], workers: int, batch: int | None) -> list[list[int]]:
-    if batch is None:
-        batch = max(1, min(_MAX_BATCH, len(pending) // max(1, 4 * workers)))
-    return [pending[i : i + batch] for i in range(0, len(pending), batch)]
+    """Split the pending runs into tasks: `batch` runs each if given, else guided self-scheduling (a
+    quarter of the remaining runs per worker, at most _MAX_BATCH), so tasks shrink to single runs at the
+    end and no worker idles long on the tail."""
+    out: list[list[int]] = []
+    i = 0
+    while i < len(pending):
+        rest = len(pending) - i
+        b = batch if batch is not None else max(1, min(_MAX_BATCH, rest // max(1, 4 * workers)))
+        out.append(pending[i : i + b])
+        i += b
+    return out
 
 
 def montecarlo(
@@ -605,13 +614,14 @@ def montecarlo(
       process without Dask (debugging, references). scheduler: address of an existing Dask scheduler instead.
     out: the campaign folder (default mc_<scenario>); finished runs already there are skipped.
     seed: master seed; run i uses SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's.
-    batch: runs per Dask task (default: up to 8, at least 4 tasks per worker). retries: Dask retries of a task
+    batch: runs per Dask task (default: guided, from 8 down to 1 at the end). retries: Dask retries of a task
       whose worker died or that raised.
 
     The summary (also written to out/summary.json) has scenario, seed, nav, runs (finished runs),
     converged_fraction, t_pos_5pct_s (quantiles 0.05, 0.5, 0.95 of the converged runs), mean_nees, mean_nis,
     nees/nis_band_fraction (share of samples whose across-run mean lies in its 95 % chi-square band), RMS
-    errors, control effort, wall_s (this invocation), runs_new, runs_per_s, workers and failed (run: error).
+    errors, control effort, wall_s (this invocation; startup_s, runs_s, statistics_s its parts), runs_new,
+    runs_per_s (over runs_s), workers and failed (run: error).
     """
     t0 = time.perf_counter()
     if isinstance(scenario, str | Path):
@@ -634,6 +644,7 @@ def montecarlo(
     pending = [i for i in range(runs) if i not in done]
     failed: dict[int, str] = {}
     n_workers = 0
+    clock = {"ready": time.perf_counter(), "last": time.perf_counter()}
 
     from tqdm import tqdm
 
@@ -654,6 +665,7 @@ def montecarlo(
             else:
                 _write_run(folder, i, res)
             bar.update(1)
+        clock["last"] = time.perf_counter()
 
     try:
         if pending and workers == 0:
@@ -662,7 +674,7 @@ def montecarlo(
                 store(_run_batch(scenario, int(seed), [i], nav))
         elif pending:
             n_workers = _run_dask(
-                scenario, int(seed), nav, pending, workers, scheduler, batch, retries, store
+                scenario, int(seed), nav, pending, workers, scheduler, batch, retries, store, clock
             )
     except KeyboardInterrupt:
         bar.close()
@@ -674,14 +686,20 @@ def montecarlo(
         raise
     finally:
         bar.close()
+    t_stats = time.perf_counter()
     summary, _ = campaign_statistics(folder, runs=runs, figures=figures)
     wall = time.perf_counter() - t0
+    new = len(pending) - len(failed)
+    runs_s = clock["last"] - clock["ready"]
     summary.update(
         runs_requested=int(runs),
-        runs_new=len(pending) - len(failed),
+        runs_new=new,
         workers=n_workers,
         wall_s=wall,
-        runs_per_s=(len(pending) - len(failed)) / wall if pending else None,
+        startup_s=clock["ready"] - t0,
+        runs_s=runs_s,
+        statistics_s=time.perf_counter() - t_stats,
+        runs_per_s=new / runs_s if new and runs_s > 0 else None,
         failed={str(k): v for k, v in sorted(failed.items())},
     )
     _write_json(folder / "summary.json", summary)
@@ -704,6 +722,7 @@ def _run_dask(
     batch: int | None,
     retries: int,
     store: Callable[[list[tuple[int, Any]]], None],
+    clock: dict[str, float],
 ) -> int:
     """Submit the pending runs to a Dask cluster, store each batch when done; return the worker count."""
     import logging
@@ -727,6 +746,8 @@ def _run_dask(
         client = Client(cluster)
     futures = []
     try:
+        client.wait_for_workers(1)
+        clock["ready"] = time.perf_counter()  # the cluster is up: from here on the runs' clock
         scen = client.scatter(scenario, broadcast=True)
         tag = config_hash(scenario)[:12]
         batch_of: dict[str, list[int]] = {}
@@ -753,3 +774,14 @@ def _run_dask(
             with contextlib.suppress(Exception):
                 cluster.close()
     return n_workers
+
+
+class _CallableModule(types.ModuleType):
+    """``tse3gnc.montecarlo(...)`` calls the campaign function: importing this submodule replaces the
+    package attribute of that name with the module, which must therefore stay callable."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> dict[str, Any]:
+        return montecarlo(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import tse3gnc.montecarlo as mc
 from tse3gnc import dispersions
-from tse3gnc import montecarlo as mc
 from tse3gnc.scenario import Scenario
 
 # --------------------------------------------------------------------------------------------------
@@ -242,7 +242,7 @@ def test_manifest_mismatch_is_a_clear_error(tmp_path):
 _CHILD = textwrap.dedent(
     """
     import sys
-    from tse3gnc import montecarlo as mc
+    import tse3gnc.montecarlo as mc
     from tse3gnc.scenario import Scenario
     disp = {disp!r}
     s = Scenario.load("bennu").with_overrides(top={{"duration_s": {duration}}}, dispersions=disp)
