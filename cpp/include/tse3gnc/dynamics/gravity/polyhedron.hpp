@@ -46,13 +46,14 @@ inline A atan2_array(const A& y, const A& x) {
   const S pi = S(3.14159265358979323846);
   const A ax = x.abs(), ay = y.abs();
   const A mx = ax.max(ay), mn = ax.min(ay);
-  const A t = mn / (mx > S(0)).select(mx, A::Ones());
-  const S t8 = S(0.41421356237309504880);          // tan(pi/8)
-  const auto hi = t > S(0.66817863791929891999);   // tan(3 pi/16)
-  const auto mid = t > S(0.19891236737965800691);  // tan(pi/16)
+  // t = mn/mx in [0, 1] and u = (t - c)/(1 + t c) = (mn - c mx)/(mx + c mn): one division per element.
+  const A safe_mx = (mx > S(0)).select(mx, A::Ones());
+  const S t8 = S(0.41421356237309504880);                // tan(pi/8)
+  const auto hi = mn > S(0.66817863791929891999) * mx;   // t > tan(3 pi/16)
+  const auto mid = mn > S(0.19891236737965800691) * mx;  // t > tan(pi/16)
   const A c = hi.select(A::Ones(), mid.select(A::Constant(t8), A::Zero()));
   const A base = hi.select(A::Constant(pi / 4), mid.select(A::Constant(pi / 8), A::Zero()));
-  const A u = (t - c) / (S(1) + t * c);
+  const A u = (mn - c * mx) / (safe_mx + c * mn);
   const A z = u * u;
   A p = A::Constant(S(1) / 21);
   for (int k = 9; k >= 0; --k) p = S(1) / S(2 * k + 1) - z * p;
