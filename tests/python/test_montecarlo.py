@@ -286,3 +286,44 @@ def test_resume_after_the_client_is_killed(tmp_path):
     ref = tmp_path / "ref"
     mc.montecarlo(s, runs=runs, workers=0, out=ref, seed=3, progress=False, figures=False)
     _assert_same_runs(_runs(ref), _runs(folder))
+
+
+@needs_sim
+def test_a_killed_worker_has_its_runs_retried(tmp_path):
+    import logging
+    import threading
+
+    from distributed import Client, LocalCluster
+
+    s = _small(30.0)
+    runs = 60
+    cluster = LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+    )
+    try:
+        with Client(cluster) as client:
+            victim = next(iter(client.run(os.getpid).values()))
+            out = tmp_path / "camp"
+            res: dict = {}
+
+            def campaign():
+                res.update(mc.montecarlo(s, runs, scheduler=cluster.scheduler_address, out=out, seed=4,
+                                         progress=False, figures=False, batch=3))  # fmt: skip
+
+            th = threading.Thread(target=campaign)
+            th.start()
+            deadline = time.monotonic() + 60
+            while len(mc.finished_runs(out)) < 4 and time.monotonic() < deadline:
+                time.sleep(0.005)
+            n_before = len(mc.finished_runs(out))
+            os.kill(victim, signal.SIGKILL)  # a worker process of the cluster this test started
+            th.join(timeout=120)
+            assert not th.is_alive()
+            assert victim not in client.run(os.getpid).values()  # the nanny replaced it
+    finally:
+        cluster.close()
+    assert n_before < runs, "the worker was not killed mid-campaign"
+    assert res["runs"] == runs and res["failed"] == {}
+    ref = tmp_path / "ref"
+    mc.montecarlo(s, runs, workers=0, out=ref, seed=4, progress=False, figures=False)
+    _assert_same_runs(_runs(ref), _runs(out))
