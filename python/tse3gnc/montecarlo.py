@@ -303,7 +303,7 @@ def _write_json(path: Path, obj: Any) -> None:
 
 def _write_run(folder: Path, index: int, arrays: dict[str, np.ndarray]) -> Path:
     path = folder / RUNS_DIR / f"run_{index:06d}.npz"
-    _atomic_write_bytes(path, lambda f: np.savez(f, **arrays))
+    _atomic_write_bytes(path, lambda f: np.savez(f, **arrays))  # type: ignore[arg-type]
     return path
 
 
@@ -498,8 +498,8 @@ def campaign_statistics(
         stats[key] = np.nanquantile(series[key], [0.05, 0.5, 0.95], axis=0)
     for name, c in (("nees", nees), ("nis", nis)):
         if c is not None:
-            for k in ("mean", "count", "lo", "hi"):
-                stats[f"{name}_{k}"] = c[k]
+            for part in ("mean", "count", "lo", "hi"):
+                stats[f"{name}_{part}"] = c[part]
     if figures:
         _figures(folder, summary, stats, conv)
     return summary, stats
