@@ -86,6 +86,15 @@ int main() {
         100000, 7);
     bench::report(N == 4 ? "spherical_harmonics_deg4_U_a_H" : "spherical_harmonics_deg16_U_a_H", ns,
                   "ns/point");
+    const double cpu = cpu_ns_per_call(
+        [&] {
+          sh.evaluate(pts[i++ & 63], &U, &a, &H);
+          bench::keep(U), bench::keep(a), bench::keep(H);
+        },
+        100000, 7);
+    bench::report(
+        N == 4 ? "spherical_harmonics_deg4_U_a_H_cputime" : "spherical_harmonics_deg16_U_a_H_cputime", cpu,
+        "ns/point");
   }
   return 0;
 }

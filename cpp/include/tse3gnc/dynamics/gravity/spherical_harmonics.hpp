@@ -136,21 +136,17 @@ class SphericalHarmonics : public FieldBase<SphericalHarmonics<S, Nmax>, S> {
         W[q] = A * z0 * W[p1] - B * rho2 * W[p2];
       }
     }
-    // Z_{n,m} for -2 <= m (m > n gives 0): (Re, Im).
+    // Z_{n,m} for -2 <= m <= n (only m = -1, -2 need the conjugation, with (n-j)!/(n+j)! written out).
     auto Z = [&](int n, int m, S& zr, S& zi) {
-      if (m > n) {
-        zr = zi = S(0);
-      } else if (m >= 0) {
+      if (m >= 0) {
         zr = V[static_cast<size_t>(idx(n, m))];
         zi = W[static_cast<size_t>(idx(n, m))];
-      } else {
-        const int j = -m;
-        S f = S(1);
-        for (int k = n - j + 1; k <= n + j; ++k) f /= S(k);
-        if (j & 1) f = -f;
-        zr = f * V[static_cast<size_t>(idx(n, j))];
-        zi = -f * W[static_cast<size_t>(idx(n, j))];
+        return;
       }
+      const S nn = S(n);
+      const S f = m == -1 ? -S(1) / ((nn + 1) * nn) : S(1) / ((nn + 2) * (nn + 1) * nn * (nn - 1));
+      zr = f * V[static_cast<size_t>(idx(n, -m))];
+      zi = -f * W[static_cast<size_t>(idx(n, -m))];
     };
     S u = S(0), gx = S(0), gy = S(0), gz = S(0);
     S hxx = S(0), hyy = S(0), hxy = S(0), hxz = S(0), hyz = S(0), hzz = S(0);
