@@ -14,6 +14,8 @@
 #include "bindings.hpp"
 #include "common.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
+#include "tse3gnc/dynamics/gravity/polyhedron.hpp"
+#include "tse3gnc/dynamics/gravity/sh_file.hpp"
 #include "tse3gnc/sim/closed_loop.hpp"
 
 namespace tse3gnc {
@@ -111,8 +113,19 @@ Field make_field(const py::dict& g, double mu_override, double c20_scale, double
                                     get_positive(g, "r_ref"));
   if (model == "exact_ellipsoid")
     return gravity::ExactEllipsoid<double>(mu, get_positive(g, "a"), get_positive(g, "b"), get_positive(g, "c"));
-  throw py::value_error("config['gravity']['model']: expected 'point_mass', 'degree2' or 'exact_ellipsoid', got '" +
-                        model + "'");
+  // File-based fields (issue 9): construction-time I/O; a bad file is a ValueError naming it.
+  if (model == "polyhedron" || model == "spherical_harmonics") {
+    const std::string path = get_str(g, "file");
+    try {
+      if (model == "polyhedron") return gravity::load_polyhedron<double>(path, mu);
+      return gravity::load_spherical_harmonics<double>(path);  // mu and r_ref from the file
+    } catch (const std::exception& e) {
+      throw py::value_error(std::string("config['gravity']['file']: ") + e.what());
+    }
+  }
+  throw py::value_error(
+      "config['gravity']['model']: expected 'point_mass', 'degree2', 'exact_ellipsoid', 'spherical_harmonics' or "
+      "'polyhedron', got '" + model + "'");
 }
 
 Config make_config(const py::dict& d) {

@@ -51,7 +51,7 @@ def _sigmas(table: dict[str, Any], prefix: str = "sigma_") -> np.ndarray:
     return np.repeat(np.asarray(s, dtype=float), 3)
 
 
-def _gravity(cfg: dict[str, Any]) -> dict[str, Any]:
+def _gravity(cfg: dict[str, Any], source: str = "<dict>") -> dict[str, Any]:
     g, body = cfg["gravity"], cfg["body"]
     a, b, c = (float(x) for x in body["semi_axes_m"])
     out: dict[str, Any] = {"model": g["model"], "mu": float(body["mu"]), "a": a, "b": b, "c": c}
@@ -61,7 +61,13 @@ def _gravity(cfg: dict[str, Any]) -> dict[str, Any]:
         else:
             out.update(c20=float(g["c20"]), c22=float(g["c22"]), r_ref=float(g["r_ref_m"]))
     if g.get("file"):
-        out["file"] = str(g["file"])
+        # Data files are relative to the scenario file's folder (or absolute).
+        from pathlib import Path
+
+        path = Path(g["file"])
+        if not path.is_absolute() and source != "<dict>":
+            path = Path(source).resolve().parent / path
+        out["file"] = str(path)
     return out
 
 
@@ -77,7 +83,7 @@ def sim_config(scenario: Scenario, seed: int = 0, nav: str | None = None) -> dic
         v0_N = math.sqrt(mu / float(np.linalg.norm(r0))) * np.asarray(cfg["initial"]["v_circular_factor"], dtype=float)
     gd, ctl, flt, sen, pn = cfg["guidance"], cfg["control"], cfg["filter"], cfg["sensors"], cfg["process_noise"]
     faults = cfg["faults"]
-    grav = _gravity(cfg)
+    grav = _gravity(cfg, scenario.source)
     out: dict[str, Any] = {
         "seed": int(seed),
         "duration": float(cfg["duration_s"]),
