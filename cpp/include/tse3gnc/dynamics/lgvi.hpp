@@ -17,6 +17,7 @@
 // trigonometry, solved by Newton to round-off in a handful of iterations.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -34,7 +35,9 @@ template <class S>
 inline bool lgvi_solve_rotation(const Mat3<S>& J, const Vec3<S>& hPi, Mat3<S>& F) noexcept {
   using std::abs;
   const Mat3<S> Jinv2 = J.inverse() / S(2);
-  Vec3<S> f = Jinv2 * hPi;  // the linearisation 2 J f = h Pi
+  // Second-order start: f = (2J)^-1 (h Pi + h Pi x f) with f on the right from first order.
+  Vec3<S> f = Jinv2 * hPi;
+  f += Jinv2 * hPi.cross(f);
   const S tiny = std::numeric_limits<S>::min();
   bool converged = false;
   for (int it = 0; it < kLgviMaxNewton; ++it) {
@@ -45,8 +48,12 @@ inline bool lgvi_solve_rotation(const Mat3<S>& J, const Vec3<S>& hPi, Mat3<S>& F
     const Vec3<S> df = DG.inverse() * G;
     if (!df.allFinite()) return false;
     f -= df;
-    // Quadratic convergence: once the correction is 1e-10 of f, the error left is far below round-off.
-    if (df.cwiseAbs().maxCoeff() <= S(1e-10) * f.cwiseAbs().maxCoeff() + tiny) {
+    // Quadratic convergence with a constant ~|f|^2 (G'' ~ h Pi ~ 2 J f): after a relative correction eps the
+    // error left is ~ |f|^2 eps^2, below round-off once |f| eps <= 1e-9 (eps <= 1e-4 keeps it in the
+    // quadratic regime). The check costs nothing and saves the last iteration.
+    const S fn = f.cwiseAbs().maxCoeff();
+    const S eps_rel = df.cwiseAbs().maxCoeff() / (fn + tiny);
+    if (eps_rel <= S(1e-4) && eps_rel * std::max(fn, S(1e-7)) <= S(1e-9)) {
       converged = true;
       break;
     }
