@@ -5,10 +5,11 @@ VENV := .venv
 VPY := $(VENV)/bin/python
 JOBS ?= 2
 CPP_BUILD := build/cpp
+BENCH_BUILD := build/bench-cpp
 SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format
 
-.PHONY: demo test bench lint sysdeps venv cpp cpp-test sanitize py py-test clean
+.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test sanitize py py-test clean
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
@@ -35,8 +36,12 @@ py: sysdeps venv
 	$(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON .
 
 cpp: sysdeps venv
-	cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=ON >/dev/null
+	cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF >/dev/null
 	cmake --build $(CPP_BUILD) -j $(JOBS)
+
+bench-cpp: sysdeps venv
+	cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=OFF -DTSE3GNC_BUILD_BENCH=ON >/dev/null
+	cmake --build $(BENCH_BUILD) -j $(JOBS)
 
 cpp-test: cpp
 	cd $(CPP_BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -56,8 +61,8 @@ test: cpp-test py-test
 demo: py
 	$(VENV)/bin/tse3gnc demo --out results
 
-bench: cpp py
-	$(VPY) cpp/bench/run_benchmarks.py --build $(CPP_BUILD) --out build/bench
+bench: bench-cpp py
+	$(VPY) cpp/bench/run_benchmarks.py --build $(BENCH_BUILD) --out build/bench
 
 lint: sysdeps venv
 	clang-format --dry-run -Werror $$(git ls-files '*.hpp' '*.cpp')
