@@ -7,9 +7,10 @@ B, which spins at ``spin_rate`` about z: r_B = R_NB(t)^T r with R_NB(t) = exp(sp
 
 - ``RigidBody(mass, inertia)``: validated mass properties (inertia (3, 3) or principal moments (3,)).
 - ``propagate(body, field, spin_rate, R0, r0, omega0, v0, dt, steps, method="lgvi", wrench=None,
-  substeps=1)``: a ``Trajectory`` (t, R, r, omega, v for every output step). ``method`` is "lgvi" (the Lee-Leok-McClamroch
-  Lie-group variational integrator: second order, symplectic, R in SO(3) to round-off, no energy drift) or
-  "rkmk4" (Runge-Kutta-Munthe-Kaas, fourth order). ``wrench`` is the control [M; F] in S, held over each step.
+  substeps=1)``: a ``Trajectory`` (t, R, r, omega, v for every output step). ``method`` is "lgvi"
+  (the Lee-Leok-McClamroch Lie-group variational integrator: second order, symplectic, R in SO(3) to
+  round-off, no energy drift) or "rkmk4" (Runge-Kutta-Munthe-Kaas, fourth order). ``wrench`` is the
+  control [M; F] in S, held over each step.
 - ``twist_rate(body, V, u)``: V_dot from Eq. 11.
 
 Bad input raises ValueError naming the argument; a propagation that enters the field's invalid domain raises

@@ -7,7 +7,8 @@ ellipsoid of an ExactEllipsoid) raises ValueError saying so; ``inside(x)`` repor
 
 - ``PointMass(mu)``: U = mu/r.
 - ``Degree2(mu, c20, c22, r_ref)``: the paper's Eq. 15-16, corrected:
-  U = mu/r + mu R^2/r^3 [C20 (3z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2] with dimensionless C20, C22 (the paper prints them divided by R^2 in km^2);
+  U = mu/r + mu R^2/r^3 [C20 (3z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2] with dimensionless C20, C22
+  (the paper prints them divided by R^2 in km^2);
   ``Degree2.from_ellipsoid(mu, a, b, c)`` and ``ellipsoid_coefficients(a, b, c)`` for a homogeneous ellipsoid.
 - ``ExactEllipsoid(mu, a, b, c)``: the exact exterior field of a homogeneous ellipsoid (Carlson's R_F, R_D).
 - ``rigid_body_wrench(field, R, r, m, J) -> (M_S, F_S)``: the corrected Eq. 17-18 force and the Hessian-form
