@@ -434,11 +434,15 @@ def campaign_statistics(
         cnt[:k] += 1.0
         summaries.append(r["summary"])
     nav = manifest["nav"]
-    use_filter = nav == "ukf"
+    # With nav = truth the filter still runs on the same measurements: its consistency is still measured.
+    use_filter = bool(np.isfinite(series["nees"]).any())
     after = t >= min(STATS_AFTER_S, 0.5 * t[-1])
     nees = consistency(series["nees"], dof, level) if use_filter else None
     nis = consistency(series["nis"], nis_dof, level) if use_filter else None
-    conv = [s["t_pos_5pct_s"] for s in summaries]
+    # A run converged if its position error came within 5 % of the initial one and stayed there to the end
+    # of a completed run (one stopped early, e.g. by a collision, did not).
+    completed = [s.get("termination", "completed") == "completed" for s in summaries]
+    conv = [s["t_pos_5pct_s"] if ok else None for s, ok in zip(summaries, completed, strict=True)]
     n_conv = sum(c is not None for c in conv)
 
     def mean_of(key: str) -> float | None:
@@ -452,6 +456,8 @@ def campaign_statistics(
         "runs": n,
         "config_hash": manifest["config_hash"],
         "converged_fraction": n_conv / n,
+        "completed_fraction": sum(completed) / n,
+        "collided_fraction": sum(bool(s.get("collided", False)) for s in summaries) / n,
         "t_pos_5pct_s": _quantiles(conv),
         "t_pos_1pct_s": _quantiles(s["t_pos_1pct_s"] for s in summaries),
         "t_att_5deg_s": _quantiles(s["t_att_5deg_s"] for s in summaries),
@@ -618,10 +624,11 @@ def montecarlo(
       whose worker died or that raised.
 
     The summary (also written to out/summary.json) has scenario, seed, nav, runs (finished runs),
-    converged_fraction, t_pos_5pct_s (quantiles 0.05, 0.5, 0.95 of the converged runs), mean_nees, mean_nis,
-    nees/nis_band_fraction (share of samples whose across-run mean lies in its 95 % chi-square band), RMS
-    errors, control effort, wall_s (this invocation; startup_s, runs_s, statistics_s its parts), runs_new,
-    runs_per_s (over runs_s), workers and failed (run: error).
+    converged_fraction (position within 5 % of its initial error and staying, in a run that completed),
+    completed_fraction, collided_fraction, t_pos_5pct_s (quantiles 0.05, 0.5, 0.95 of the converged
+    runs), mean_nees, mean_nis, nees/nis_band_fraction (share of samples whose across-run mean lies in
+    its 95 % chi-square band), RMS errors, control effort, wall_s (this invocation; startup_s, runs_s and
+    statistics_s its parts), runs_new, runs_per_s (over runs_s), workers and failed (run: error).
     """
     t0 = time.perf_counter()
     if isinstance(scenario, str | Path):
