@@ -2,6 +2,7 @@
 // Inputs cycle through a pre-generated array (rotation angles spread over [0, pi), so every branch of the
 // small-angle switches is visited in proportion) so the compiler cannot hoist the computation out of the
 // loop.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -13,6 +14,14 @@ namespace {
 
 using namespace tse3gnc;
 constexpr std::size_t kN = 1024;  // power of two: the index wraps with a mask
+
+// The machine is shared: the best of several medians is the figure least disturbed by other load.
+template <class F>
+double best_ns(F&& f, long iters, int rounds = 5) {
+  double best = 1e300;
+  for (int r = 0; r < rounds; ++r) best = std::min(best, tse3gnc::bench::ns_per_call(f, iters));
+  return best;
+}
 
 }  // namespace
 
@@ -30,30 +39,23 @@ int main() {
     R[i] = g[i].R;
   }
   std::size_t i = 0;
-  const long iters = 2000000;
+  const long iters = 1000000;
 
-  bench::report("se3_exp",
-                bench::ns_per_call([&] { bench::keep(se3::exp<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
-  bench::report("se3_log",
-                bench::ns_per_call([&] { bench::keep(se3::log<double>(g[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_exp", best_ns([&] { bench::keep(se3::exp<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_log", best_ns([&] { bench::keep(se3::log<double>(g[i++ & (kN - 1)])); }, iters), "ns");
   bench::report(
       "so3_exp",
-      bench::ns_per_call([&] { bench::keep(so3::exp<double>(Vec3<double>(xi[i++ & (kN - 1)].head<3>()))); },
-                         iters),
+      best_ns([&] { bench::keep(so3::exp<double>(Vec3<double>(xi[i++ & (kN - 1)].head<3>()))); }, iters),
       "ns");
-  bench::report("so3_log",
-                bench::ns_per_call([&] { bench::keep(so3::log<double>(R[i++ & (kN - 1)])); }, iters), "ns");
-  bench::report(
-      "se3_left_jacobian",
-      bench::ns_per_call([&] { bench::keep(se3::left_jacobian<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
-  bench::report(
-      "se3_left_jacobian_inv",
-      bench::ns_per_call([&] { bench::keep(se3::left_jacobian_inv<double>(xi[i++ & (kN - 1)])); }, iters),
-      "ns");
-  bench::report("se3_adjoint",
-                bench::ns_per_call([&] { bench::keep(se3::adjoint<double>(g[i++ & (kN - 1)])); }, iters),
+  bench::report("so3_log", best_ns([&] { bench::keep(so3::log<double>(R[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_left_jacobian",
+                best_ns([&] { bench::keep(se3::left_jacobian<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_left_jacobian_inv",
+                best_ns([&] { bench::keep(se3::left_jacobian_inv<double>(xi[i++ & (kN - 1)])); }, iters),
+                "ns");
+  bench::report("se3_adjoint", best_ns([&] { bench::keep(se3::adjoint<double>(g[i++ & (kN - 1)])); }, iters),
                 "ns");
   // A loop with nothing but the indexing and the keep, to show the harness overhead.
-  bench::report("loop_overhead", bench::ns_per_call([&] { bench::keep(xi[i++ & (kN - 1)]); }, iters), "ns");
+  bench::report("loop_overhead", best_ns([&] { bench::keep(xi[i++ & (kN - 1)]); }, iters), "ns");
   return 0;
 }
