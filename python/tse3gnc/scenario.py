@@ -70,6 +70,23 @@ def _prob(x: Any) -> bool:
     return 0.0 <= float(x) < 1.0
 
 
+# A standard deviation enters the filter squared: 1e-200 squares to 0 (not PD) and 1e200 to inf (issue 8).
+_SIGMA_RANGE = "in [1e-150, 1e150]"
+
+
+def _sigma(x: Any) -> bool:
+    return bool(np.all((np.asarray(x) >= 1e-150) & (np.asarray(x) <= 1e150)))
+
+
+# The UKF's spread: below ~1e-150 alpha^2 underflows and the sigma-point weights are inf (issue 8).
+def _alpha(x: Any) -> bool:
+    return 1e-6 <= float(x) <= 1.0
+
+
+#: Longest run in filter steps (the record holds ~100 doubles per step; the step count is a C int).
+MAX_FILTER_STEPS = 10_000_000
+
+
 _SCHEMA: dict[str, list[_Key]] = {
     "": [
         _Key("name", "str"),
@@ -141,39 +158,39 @@ _SCHEMA: dict[str, list[_Key]] = {
     ],
     "sensors": [
         _Key("model", "str", required=False, default="pose", choices=("pose", "se3_log")),
-        _Key("sigma_theta_rad", "float", check=_pos, expect="> 0"),
-        _Key("sigma_r_m", "float", check=_pos, expect="> 0"),
-        _Key("sigma_omega_rps", "float", check=_pos, expect="> 0"),
-        _Key("sigma_v_mps", "float", check=_pos, expect="> 0"),
+        _Key("sigma_theta_rad", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma_r_m", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma_omega_rps", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma_v_mps", "float", check=_sigma, expect=_SIGMA_RANGE),
         _Key("bias", "vec", (12,), required=False, default=None, expect="12 numbers [Theta; r; omega; v]"),
     ],
     "process_noise": [
-        _Key("sigma_theta_rad", "float", check=_pos, expect="> 0"),
-        _Key("sigma_r_m", "float", check=_pos, expect="> 0"),
-        _Key("sigma_omega_rps", "float", check=_pos, expect="> 0"),
-        _Key("sigma_v_mps", "float", check=_pos, expect="> 0"),
+        _Key("sigma_theta_rad", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma_r_m", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma_omega_rps", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma_v_mps", "float", check=_sigma, expect=_SIGMA_RANGE),
         _Key("truth", "bool", required=False, default=False),
     ],
     "filter": [
         _Key("nav", "str", required=False, default="ukf", choices=("ukf", "truth")),
-        _Key("alpha", "float", required=False, default=1e-3, check=_pos, expect="> 0"),
+        _Key("alpha", "float", required=False, default=1e-3, check=_alpha, expect="in [1e-6, 1]"),
         _Key("method", "str", required=False, default="rkmk4", choices=("rkmk4", "lgvi")),
         _Key("substeps", "int", required=False, default=1, check=lambda x: x >= 1, expect=">= 1"),
         _Key("gate_probability", "float", required=False, default=None, expect="in (0, 1)"),
-        _Key("sigma0_theta_rad", "float", check=_pos, expect="> 0"),
-        _Key("sigma0_r_m", "float", check=_pos, expect="> 0"),
-        _Key("sigma0_omega_rps", "float", check=_pos, expect="> 0"),
-        _Key("sigma0_v_mps", "float", check=_pos, expect="> 0"),
+        _Key("sigma0_theta_rad", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma0_r_m", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma0_omega_rps", "float", check=_sigma, expect=_SIGMA_RANGE),
+        _Key("sigma0_v_mps", "float", check=_sigma, expect=_SIGMA_RANGE),
     ],
     "faults": [
         _Key("dropout_probability", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
         _Key("outlier_probability", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
-        _Key("outlier_sigma", "float", required=False, default=20.0, check=_pos, expect="> 0"),
+        _Key("outlier_sigma", "float", required=False, default=20.0, check=_sigma, expect=_SIGMA_RANGE),
         _Key("stuck_start_s", "float", required=False, default=None, check=_nonneg, expect=">= 0"),
         _Key("stuck_duration_s", "float", required=False, default=0.0, check=_nonneg, expect=">= 0"),
         _Key("burst_start_s", "float", required=False, default=None, check=_nonneg, expect=">= 0"),
         _Key("burst_duration_s", "float", required=False, default=0.0, check=_nonneg, expect=">= 0"),
-        _Key("burst_factor", "float", required=False, default=10.0, check=_pos, expect="> 0"),
+        _Key("burst_factor", "float", required=False, default=10.0, check=_sigma, expect=_SIGMA_RANGE),
     ],
     "dispersions": [
         _Key("sigma_theta_rad", "float", required=False, default=0.0, check=_nonneg, expect=">= 0"),
@@ -308,6 +325,11 @@ def _validate(cfg: dict[str, Any]) -> None:
         )
     if top["duration_s"] < top["filter_dt_s"]:
         raise ScenarioError("duration_s: expected at least one filter step (>= filter_dt_s)")
+    if top["duration_s"] / top["filter_dt_s"] > MAX_FILTER_STEPS:
+        raise ScenarioError(
+            f"duration_s: expected at most {MAX_FILTER_STEPS} filter steps (duration_s / filter_dt_s), "
+            f"got {top['duration_s'] / top['filter_dt_s']:.3g}"
+        )
     body = cfg["body"]
     a, b, c = body["semi_axes_m"]
     if not (a >= b >= c > 0):
@@ -332,7 +354,10 @@ def _validate(cfg: dict[str, Any]) -> None:
     J = sc["inertia_kgm2"]
     J = np.diag(J) if J.shape == (3,) else J
     if not _is_spd(J):
-        raise ScenarioError("[spacecraft] inertia_kgm2: expected a symmetric positive-definite inertia")
+        what = "eigenvalues " + str(np.linalg.eigvalsh(0.5 * (J + J.T)).round(6).tolist())
+        if not np.allclose(J, J.T, rtol=0, atol=1e-9 * (1 + np.abs(J).max())):
+            what = "a matrix that is not symmetric"
+        raise ScenarioError(f"[spacecraft] inertia_kgm2: expected a symmetric positive-definite inertia, got {what}")
     ev = np.linalg.eigvalsh(J)
     if ev[0] + ev[1] < ev[2] * (1 - 1e-12):
         raise ScenarioError(
