@@ -5,7 +5,9 @@ on spheres of radius 400-1000 m (600 m: the hover radius) about the body.
     PYTHONPATH=python python scripts/compare_gravity_near_surface.py
 
 Prints, per radius, the largest and RMS relative acceleration difference over 2000 directions, and the largest
-gravity-gradient (Hessian) difference, which drives the torque (Eq. 20 generalised).
+gravity-gradient (Hessian) difference, which drives the torque (Eq. 20 generalised). Then propagates one
+uncontrolled orbit started at 600 m (circular speed, inclined 30 deg, the body spinning about z) in each field
+and prints how far apart the trajectories end.
 """
 
 from __future__ import annotations
@@ -13,9 +15,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 from tse3gnc import gravity_hifi as gh
 
+SPIN = 2 * np.pi / (4.296 * 3600)  # rad/s about z (DESIGN.md section 9)
 DATA = Path(__file__).resolve().parents[1] / "scenarios" / "data"
 MU, A = 5.2, 282.5
 C20, C22 = -0.0279809, 0.0051688  # DESIGN.md section 9 (the ellipsoid's own degree-2 coefficients)
@@ -42,6 +46,27 @@ def main() -> None:
         print(
             f"{r:8.0f}  {n.mean():.3e}  {e2.max():.2e}  {np.sqrt((e2**2).mean()):.2e}  "
             f"{e4.max():.2e}  {np.sqrt((e4**2).mean()):.2e}  {eh.max():.2e}"
+        )
+
+    r0 = 600.0
+    v0 = np.sqrt(MU / r0)
+    inc = np.radians(30.0)
+    y0 = np.array([r0, 0, 0, 0, v0 * np.cos(inc), v0 * np.sin(inc)])
+    period = 2 * np.pi * np.sqrt(r0**3 / MU)
+    ends = {}
+    for name, field in (("polyhedron", poly), ("degree2", deg2), ("degree4", deg4)):
+
+        def rhs(t: float, y: np.ndarray, field=field) -> np.ndarray:
+            c, s = np.cos(SPIN * t), np.sin(SPIN * t)
+            R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])  # B to N
+            return np.concatenate([y[3:], R @ field.acceleration(R.T @ y[:3])])
+
+        sol = solve_ivp(rhs, (0, period), y0, method="DOP853", rtol=1e-11, atol=1e-9)
+        ends[name] = sol.y[:3, -1]
+    for name in ("degree2", "degree4"):
+        print(
+            f"one orbit at 600 m ({period / 3600:.2f} h): |r_{name} - r_polyhedron| = "
+            f"{np.linalg.norm(ends[name] - ends['polyhedron']):.2f} m"
         )
 
 
