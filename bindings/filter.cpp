@@ -1,6 +1,347 @@
-// Bindings of the filter area (work in progress: filled in by the filter issue).
+// Bindings of the filter area: the UKF on TSE(3) (the paper's Eq. 34-50, corrected as in DESIGN.md 6), the
+// consistency statistics (NEES, chi-square quantiles and intervals) and the measurement models. Every
+// argument is validated here, with errors that name it; the filter steps themselves never throw.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <variant>
+
 #include "bindings.hpp"
+#include "common.hpp"
+#include "tse3gnc/dynamics/gravity/model.hpp"
+#include "tse3gnc/filter/consistency.hpp"
+#include "tse3gnc/filter/tse3_model.hpp"
+#include "tse3gnc/filter/ukf.hpp"
 
 namespace tse3gnc {
-void bind_filter(pybind11::module_ m) { (void)m; }
+namespace {
+
+namespace py = pybind11;
+using namespace py_detail;
+using Field = gravity::Model<double>;
+using Model = filter::Tse3Model<double, Field>;
+using Filter = filter::Ukf<Model>;
+using Vec12 = filter::Vec12<double>;
+using Mat12 = filter::Mat12<double>;
+using RowM3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+using RowM12 = Eigen::Matrix<double, 12, 12, Eigen::RowMajor>;
+
+template <std::size_t I = 0>
+bool cast_field(py::handle obj, Field& out) {
+  if constexpr (I < std::variant_size_v<gravity::Fields<double>>) {
+    using F = std::variant_alternative_t<I, gravity::Fields<double>>;
+    try {
+      out = Field(py::cast<F>(obj));
+      return true;
+    } catch (py::cast_error&) {
+    }
+    return cast_field<I + 1>(obj, out);
+  } else {
+    return false;
+  }
+}
+
+Field to_field(py::handle obj) {
+  try {
+    return py::cast<Field>(obj);
+  } catch (py::cast_error&) {
+  }
+  Field f;
+  if (!cast_field(obj, f))
+    throw py::type_error(
+        "argument 'field' must be a tse3gnc.gravity field (PointMass, Degree2, ExactEllipsoid, ...)");
+  if (!f.valid()) throw py::value_error("argument 'field' is not a valid gravity field");
+  return f;
+}
+
+RigidBody<double> to_body(py::handle obj) {
+  try {
+    return py::cast<RigidBody<double>>(obj);
+  } catch (py::cast_error&) {
+  }
+  const char* jn = py::hasattr(obj, "inertia") ? "inertia" : "J";
+  if (!py::hasattr(obj, "mass") || !py::hasattr(obj, jn))
+    throw py::type_error("argument 'body' must be a tse3gnc.dynamics.RigidBody (with mass and inertia)");
+  RigidBody<double> b;
+  b.mass = positive(obj.attr("mass").cast<double>(), "body.mass");
+  b.J = spd<3>(obj.attr(jn), "body.inertia");
+  return b;
+}
+
+/// (12, 12) SPD matrix or (12,) positive variances.
+Mat12 cov12(py::handle obj, const char* name) {
+  Array a = to_array(obj, name);
+  if (a.ndim() == 1) {
+    require_trailing(a, {12}, name, false);
+    require_finite(a, name);
+    Vec12 d = Eigen::Map<const Vec12>(a.data());
+    if (!(d.minCoeff() > 0))
+      throw py::value_error(std::string("argument '") + name +
+                            "' as a (12,) vector of variances must be > 0");
+    return d.asDiagonal();
+  }
+  if (a.ndim() != 2 || a.shape(0) != 12 || a.shape(1) != 12)
+    throw py::value_error(std::string("argument '") + name + "' must have shape (12, 12) or (12,), got " +
+                          shape_str(a));
+  return spd<12>(a, name);
+}
+
+State<double> to_state(py::handle obj, const char* name) {
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj) || py::len(obj) != 4)
+    throw py::type_error(std::string("argument '") + name + "' must be a tuple (R, r, omega, v)");
+  py::sequence s = py::reinterpret_borrow<py::sequence>(obj);
+  const std::string n(name);
+  State<double> x;
+  x.R = rotation(s[0], (n + "[0] (R)").c_str());
+  x.r = vec3(s[1], (n + "[1] (r)").c_str());
+  x.omega = vec3(s[2], (n + "[2] (omega)").c_str());
+  x.v = vec3(s[3], (n + "[3] (v)").c_str());
+  return x;
+}
+
+py::tuple from_state(const State<double>& x) {
+  Array R({3, 3}), r({3}), w({3}), v({3});
+  Eigen::Map<RowM3>(R.mutable_data()) = x.R;
+  Eigen::Map<Vec3<double>>(r.mutable_data()) = x.r;
+  Eigen::Map<Vec3<double>>(w.mutable_data()) = x.omega;
+  Eigen::Map<Vec3<double>>(v.mutable_data()) = x.v;
+  return py::make_tuple(R, r, w, v);
+}
+
+Array from_mat12(const Mat12& P) {
+  Array out({12, 12});
+  Eigen::Map<RowM12>(out.mutable_data()) = P;
+  return out;
+}
+
+filter::Measurement to_measurement(const std::string& s) {
+  if (s == "pose") return filter::Measurement::pose;
+  if (s == "se3_log") return filter::Measurement::se3_log;
+  throw py::value_error("argument 'measurement' must be 'pose' or 'se3_log', got '" + s + "'");
+}
+
+dynamics::Method to_method(const std::string& s) {
+  if (s == "rkmk4") return dynamics::Method::rkmk4;
+  if (s == "lgvi") return dynamics::Method::lgvi;
+  throw py::value_error("argument 'method' must be 'rkmk4' or 'lgvi', got '" + s + "'");
+}
+
+Vec12 vec12(py::handle obj, const char* name) {
+  return fixed<12, 1>(obj, name);
+}
+
+struct PyResult {
+  std::string status;
+  double nis;
+  Array residual;
+};
+
+Filter make_filter(py::handle body, py::handle field, double spin_rate, py::handle Q, py::handle R,
+                   py::handle x0, py::handle P0, const std::string& measurement, py::handle alpha,
+                   const std::string& method, int substeps, py::handle gate, py::handle bias, double t0) {
+  Model m;
+  m.body = to_body(body);
+  m.field = to_field(field);
+  m.spin_rate = finite(spin_rate, "spin_rate");
+  m.measurement = to_measurement(measurement);
+  m.method = to_method(method);
+  if (substeps < 1) throw py::value_error("argument 'substeps' must be an integer >= 1");
+  m.substeps = substeps;
+  if (!bias.is_none()) m.bias = vec12(bias, "bias");
+  filter::UkfOptions<double> opt;
+  Array a = to_array(alpha, "alpha");
+  require_finite(a, "alpha");
+  if (a.ndim() == 0 || (a.ndim() == 1 && a.shape(0) == 1)) {
+    opt.alpha_state = opt.alpha_noise = opt.alpha_measurement = a.data()[0];
+  } else if (a.ndim() == 1 && a.shape(0) == 3) {
+    opt.alpha_state = a.data()[0];
+    opt.alpha_noise = a.data()[1];
+    opt.alpha_measurement = a.data()[2];
+  } else {
+    throw py::value_error(
+        "argument 'alpha' must be a number or 3 numbers (state, noise, measurement), got shape " +
+        shape_str(a));
+  }
+  for (double al : {opt.alpha_state, opt.alpha_noise, opt.alpha_measurement})
+    if (!(al > 0 && al <= 1)) throw py::value_error("argument 'alpha' must lie in (0, 1]");
+  if (!gate.is_none()) opt.gate = positive(gate.cast<double>(), "gate");
+  const State<double> x = to_state(x0, "x0");
+  return Filter(m, x, cov12(P0, "P0"), cov12(Q, "Q"), cov12(R, "R"), opt, finite(t0, "t0"));
+}
+
+}  // namespace
+
+void bind_filter(pybind11::module_ m) {
+  py::class_<PyResult>(m, "UpdateResult", "Result of Ukf.update: status, NIS and the innovation (Eq. 48-50).")
+      .def_readonly("status", &PyResult::status,
+                    "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
+                    "'rejected' or 'non_finite_input' (state and P unchanged)")
+      .def_readonly("nis", &PyResult::nis, "normalized innovation squared r^T P_zz^-1 r")
+      .def_readonly("residual", &PyResult::residual, "innovation r = z (-) z_hat, shape (12,)")
+      .def_property_readonly("gated", [](const PyResult& r) { return r.status == "gated"; })
+      .def("__getitem__",
+           [](const PyResult& r, const std::string& k) -> py::object {
+             if (k == "status") return py::str(r.status);
+             if (k == "nis") return py::float_(r.nis);
+             if (k == "residual") return r.residual;
+             throw py::key_error(k);
+           })
+      .def("__repr__", [](const PyResult& r) {
+        return "UpdateResult(status='" + r.status + "', nis=" + std::to_string(r.nis) + ")";
+      });
+
+  py::class_<Filter>(m, "Ukf", R"doc(
+Unscented Kalman filter on TSE(3) (UKF-M; the paper's Eq. 34-50 with DESIGN.md 6's corrections).
+
+State x = (R, r, omega, v); its 12-dimensional error is ordered [Theta, rho, omega, v] as the retraction
+phi(x, xi) = (g exp(xi_g^), V + xi_V) (Eq. 35) with phi^-1 = [log(g_hat^-1 g); V - V_hat] (Eq. 36 corrected).
+Propagation: the dynamics' integrator (`method`, `substeps` equal substeps) with the control wrench u = [M; F]
+held, then process noise (g exp(eta_g^), V + eta_V), eta ~ N(0, Q) per filter step (Eq. 21, 32); the noise
+sigma points leave the state unperturbed (Eq. 40 counts P twice). Weights Eq. 34; the mean predicted
+measurement uses W_m (Eq. 47 corrected), P_zz's centre term W_c (Eq. 48).
+Measurements (12-vectors): 'pose' [rotation vector of R_m; r (N); omega; v] with the attitude residual
+log(R_pred^T R_m) formed on the group; 'se3_log' [log_SE3(g_m); V_m] (Eq. 25-27) with the residual
+log(exp(xi_pred)^-1 exp(xi_m)). Neither wraps at pi. `bias` (12,) is a constant measurement bias modelled in
+h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9999, 12)); None disables.
+`alpha`: one spread or (state, noise, measurement). Q, R, P0: (12, 12) SPD or (12,) variances.
+)doc")
+      .def(py::init(&make_filter), py::arg("body"), py::arg("field"), py::arg("spin_rate"), py::arg("Q"),
+           py::arg("R"), py::arg("x0"), py::arg("P0"), py::arg("measurement") = "pose",
+           py::arg("alpha") = 1e-3, py::arg("method") = "rkmk4", py::arg("substeps") = 1,
+           py::arg("gate") = py::none(), py::arg("bias") = py::none(), py::arg("t0") = 0.0)
+      .def(
+          "predict",
+          [](Filter& f, py::handle u, double dt) {
+            const Vec6<double> uc = vec6(u, "u");
+            positive(dt, "dt");
+            return std::string(to_string(f.predict(uc, dt)));
+          },
+          py::arg("u"), py::arg("dt"),
+          "Propagate by dt with the control wrench u = [M; F] (in S) held (Eq. 37-45). Returns the status: "
+          "'ok', "
+          "'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).")
+      .def(
+          "update",
+          [](Filter& f, py::handle z) {
+            const Vec12 zz = vec12(z, "z");
+            const auto r = f.update(zz);
+            Array res({12});
+            Eigen::Map<Vec12>(res.mutable_data()) = r.residual;
+            return PyResult{to_string(r.status), r.nis, res};
+          },
+          py::arg("z"), "Measurement update with z of shape (12,) (Eq. 46-50). Returns an UpdateResult.")
+      .def_property_readonly("t", &Filter::time, "filter time (s), from t0 = 0 by default")
+      .def_property_readonly(
+          "state", [](const Filter& f) { return from_state(f.state()); }, "estimate (R, r, omega, v)")
+      .def_property_readonly(
+          "P", [](const Filter& f) { return from_mat12(f.covariance()); },
+          "covariance (12, 12) of the error [Theta, rho, omega, v]")
+      .def_property_readonly("measurement", [](const Filter& f) { return to_string(f.model().measurement); })
+      .def_property_readonly(
+          "method",
+          [](const Filter& f) { return f.model().method == dynamics::Method::rkmk4 ? "rkmk4" : "lgvi"; })
+      .def_property_readonly("substeps", [](const Filter& f) { return f.model().substeps; })
+      .def_property_readonly("gate",
+                             [](const Filter& f) -> py::object {
+                               return f.options().gate > 0 ? py::object(py::float_(f.options().gate))
+                                                           : py::object(py::none());
+                             })
+      .def(
+          "measure",
+          [](const Filter& f, py::handle state) {
+            Array out({12});
+            Eigen::Map<Vec12>(out.mutable_data()) = f.model().predict_measurement(to_state(state, "state"));
+            return out;
+          },
+          py::arg("state"),
+          "h(x) of this filter's measurement model (with its bias) for a state (R, r, omega, v)")
+      .def(
+          "nees",
+          [](const Filter& f, py::handle true_state) {
+            return filter::nees(f.model(), to_state(true_state, "true_state"), f.state(), f.covariance());
+          },
+          py::arg("true_state"), "NEES of the current estimate against a true state (R, r, omega, v)");
+
+  m.def(
+      "nees",
+      [](py::handle true_state, py::handle est_state, py::handle P) {
+        const Model model;
+        return filter::nees(model, to_state(true_state, "true_state"), to_state(est_state, "est_state"),
+                            cov12(P, "P"));
+      },
+      py::arg("true_state"), py::arg("est_state"), py::arg("P"),
+      "Normalized estimation error squared e^T P^-1 e with e = phi^-1(x_hat, x_true) = [log(g_hat^-1 g); V - "
+      "V_hat] (Eq. 36 corrected). States are tuples (R, r, omega, v); P is (12, 12).");
+
+  m.def(
+      "chi2_quantile",
+      [](py::handle p, double dof) {
+        positive(dof, "dof");
+        Array a = to_array(p, "p");
+        Array out(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
+        for (py::ssize_t i = 0; i < a.size(); ++i) {
+          const double pi = a.data()[i];
+          if (!(pi >= 0 && pi <= 1)) throw py::value_error("argument 'p' must lie in [0, 1]");
+          out.mutable_data()[i] = filter::chi2_quantile(pi, dof);
+        }
+        return out;
+      },
+      py::arg("p"), py::arg("dof"),
+      "Chi-square quantile (inverse distribution function), elementwise over p; computed in C++ "
+      "(Wilson-Hilferty "
+      "start, Newton steps on the regularized incomplete gamma function).");
+  m.def(
+      "chi2_cdf",
+      [](py::handle x, double dof) {
+        positive(dof, "dof");
+        Array a = to_array(x, "x");
+        Array out(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
+        for (py::ssize_t i = 0; i < a.size(); ++i) out.mutable_data()[i] = filter::chi2_cdf(a.data()[i], dof);
+        return out;
+      },
+      py::arg("x"), py::arg("dof"), "Chi-square distribution function, elementwise over x.");
+  m.def(
+      "chi2_interval",
+      [](double dof, int runs, double level) {
+        positive(dof, "dof");
+        if (runs < 1) throw py::value_error("argument 'runs' must be an integer >= 1");
+        if (!(level > 0 && level < 1)) throw py::value_error("argument 'level' must lie in (0, 1)");
+        double lo, hi;
+        filter::chi2_interval(dof, runs, level, lo, hi);
+        return py::make_tuple(lo, hi);
+      },
+      py::arg("dof"), py::arg("runs"), py::arg("level") = 0.95,
+      "Two-sided interval (lo, hi) of probability `level` for the average of `runs` independent "
+      "chi-square(dof) "
+      "values (e.g. the NEES averaged over Monte Carlo runs: runs * average ~ chi-square(runs dof)).");
+  m.def(
+      "measure",
+      [](py::handle state, const std::string& measurement, py::handle noise, py::handle bias) {
+        const auto kind = to_measurement(measurement);
+        const State<double> x = to_state(state, "state");
+        const Vec12 zeta = noise.is_none() ? Vec12::Zero().eval() : vec12(noise, "noise");
+        const Vec12 b = bias.is_none() ? Vec12::Zero().eval() : vec12(bias, "bias");
+        Array out({12});
+        Eigen::Map<Vec12>(out.mutable_data()) = filter::measure_noisy(kind, x, zeta, b);
+        return out;
+      },
+      py::arg("state"), py::arg("measurement") = "pose", py::arg("noise") = py::none(),
+      py::arg("bias") = py::none(),
+      "A measurement z (12,) of a state (R, r, omega, v): h(x) (+) bias (+) noise, the perturbations on the "
+      "right "
+      "(R exp(zeta_Theta^) for 'pose', g exp(zeta_g^) for 'se3_log'; additive elsewhere).");
+  m.def(
+      "residual",
+      [](py::handle z_meas, py::handle z_pred, const std::string& measurement) {
+        Array out({12});
+        Eigen::Map<Vec12>(out.mutable_data()) =
+            filter::residual(to_measurement(measurement), vec12(z_meas, "z_meas"), vec12(z_pred, "z_pred"));
+        return out;
+      },
+      py::arg("z_meas"), py::arg("z_pred"), py::arg("measurement") = "pose",
+      "z_meas (-) z_pred formed through the group (no wrap at pi).");
+}
+
 }  // namespace tse3gnc

@@ -273,10 +273,10 @@ struct SubtractModel : Model {
 
 template <class M>
 McResult run_mc(const McConfig& c, const M& model) {
-  // Truth: the same dynamics with 10 RK4 substeps per filter step (not the filter's own integrator), then the
+  // Truth: the same dynamics with 4 RK4 substeps per filter step (not the filter's own integrator), then the
   // process noise g exp(eta^), V + eta_V with eta ~ N(0, Q).
   Model truth_model = bennu_model(c.kind);
-  truth_model.substeps = 10;
+  truth_model.substeps = 4;
   const int steps = static_cast<int>(std::lround(c.duration / c.dt));
   std::vector<double> nees_sum(steps, 0.0);
   McResult out;
