@@ -114,11 +114,12 @@ std::string index_of(const Input& in, std::size_t in_trail, ssize_t flat) {
   return " at index " + shape_of(lead, idx.data());
 }
 
+/// x * 0 is 0 for finite x and NaN for Inf or NaN: one branch-free pass instead of N isfinite tests.
 template <std::size_t N>
 inline bool all_finite(const double* p) {
-  bool ok = true;
-  for (std::size_t i = 0; i < N; ++i) ok &= std::isfinite(p[i]);
-  return ok;
+  double acc = 0.0;
+  for (std::size_t i = 0; i < N; ++i) acc += p[i] * 0.0;
+  return acc == 0.0;
 }
 
 /// Map kernel(const double* in, double* out) -> bool over the batch. The kernel returns false if the
