@@ -11,8 +11,9 @@
   RK4 with one substep: over a 0.1 s step on a 2.8 rad/s tumble it errs by ~1e-6 rad, one LGVI step by
   ~4e-3 rad, which is above the process noise and makes the filter over-confident.
 - Measurements (12,): ``"pose"`` [rotation vector of R_m; r (N); omega; v (S)] with R_m = R exp(zeta^) and
-  the attitude residual log(R_pred^T R_m); ``"se3_log"`` [log_SE3(g_m); V_m] (Eq. 25-27) with g_m = g exp(zeta^)
-  and the residual log(exp(xi_pred)^-1 exp(xi_m)). Both are formed on the group and do not wrap at pi.
+  the attitude residual log(R_pred^T R_m); ``"se3_log"`` [log_SE3(g_m); V_m] (Eq. 25-27) with
+  g_m = g exp(zeta^) and the residual log(exp(xi_pred)^-1 exp(xi_m)). Both are formed on the group and do
+  not wrap at pi.
 - ``nees(true_state, est_state, P)``, ``chi2_quantile(p, dof)``, ``chi2_cdf(x, dof)``,
   ``chi2_interval(dof, runs, level=0.95)`` (the acceptance interval of an average over ``runs`` runs),
   ``measure(state, measurement="pose", noise=None, bias=None)`` and ``residual(z_meas, z_pred, measurement)``.

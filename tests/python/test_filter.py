@@ -54,8 +54,9 @@ def test_propagation_is_dynamics_propagate(method, substeps):
     for _ in range(7):
         assert f.predict(u, 0.1) == "ok"
     R0, r0, w0, v0 = x0()
-    traj = dynamics.propagate(body(), bennu(), SPIN, R0, r0, w0, v0, 0.1, 7, method=method, wrench=u,
-                              substeps=substeps)
+    traj = dynamics.propagate(
+        body(), bennu(), SPIN, R0, r0, w0, v0, 0.1, 7, method=method, wrench=u, substeps=substeps
+    )
     R, r, w, v = f.state
     assert f.t == pytest.approx(0.7, abs=1e-15)
     assert traj.t[-1] == pytest.approx(f.t, abs=1e-14)
@@ -131,7 +132,8 @@ def test_chi2_against_scipy():
         q = filter.chi2_quantile(ps, dof)
         ref = stats.chi2.ppf(ps, dof)
         worst = max(worst, float(np.max(np.abs(q / ref - 1))))
-        np.testing.assert_allclose(filter.chi2_cdf(ref, dof), stats.chi2.cdf(ref, dof), rtol=1e-9, atol=1e-300)
+        cdf = filter.chi2_cdf(ref, dof)
+        np.testing.assert_allclose(cdf, stats.chi2.cdf(ref, dof), rtol=1e-9, atol=1e-300)
     print(f"chi2_quantile vs scipy: max relative difference {worst:.2e}")
     assert worst < 1e-9
     lo, hi = filter.chi2_interval(12, 200, 0.95)
@@ -199,8 +201,10 @@ def test_small_monte_carlo_through_pi(measurement):
             nees_sum += f.nees(tuple(xt))
     lo, hi = filter.chi2_interval(12, runs)
     mean_nees, mean_nis = nees_sum / (runs * steps), nis_sum / (runs * steps)
-    print(f"{measurement}: time-avg NEES {mean_nees:.3f}, NIS {mean_nis:.3f}, interval [{lo:.3f}, {hi:.3f}], "
-          f"closest to pi {closest:.1e}")
+    print(
+        f"{measurement}: time-avg NEES {mean_nees:.3f}, NIS {mean_nis:.3f}, interval [{lo:.3f}, {hi:.3f}], "
+        f"closest to pi {closest:.1e}"
+    )
     assert closest < 0.05
     assert lo < mean_nees < hi
     assert lo < mean_nis < hi
