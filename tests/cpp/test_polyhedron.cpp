@@ -269,3 +269,27 @@ TEST(Polyhedron, InsideTheGravityModelVariant) {
   EXPECT_TRUE(m.inside(V3(10, 20, 30)));
   EXPECT_FALSE(m.inside(x));
 }
+
+TEST(Polyhedron, CouplingGradientMatchesFiniteDifferences) {
+  // grad_x tr((H - H_pm) J): the third-derivative term of the wrench (field.hpp), by central differences.
+  const Poly p = Poly::from_mu(ellipsoid_mesh(282.5, 267.5, 254.0, 2), 5.2);
+  Mat3<double> J;
+  J << 4.97, 0.3, -0.2, 0.3, 6.16, 0.1, -0.2, 0.1, 8.37;
+  auto f = [&](const V3& x) {
+    Mat3<double> Hpm;
+    detail::point_mass_terms(p.mu(), x, static_cast<double*>(nullptr), static_cast<V3*>(nullptr), &Hpm);
+    return ((p.hessian(x) - Hpm) * J).trace();
+  };
+  for (const V3& x : {V3(400, -100, 250), V3(-300, 200, -150), V3(0, 0, 320), V3(150, 50, 40)}) {
+    const double h = 1e-2;
+    V3 g;
+    for (int i = 0; i < 3; ++i) {
+      V3 e = V3::Zero();
+      e(i) = h;
+      g(i) = (-f(x + 2 * e) + 8 * f(x + e) - 8 * f(x - e) + f(x - 2 * e)) / (12 * h);
+    }
+    const V3 c = p.coupling_gradient(x, J);
+    EXPECT_LT((c - g).norm(), 1e-6 * g.norm() + 1e-18)
+        << x.transpose() << " | " << c.transpose() << " | " << g.transpose();
+  }
+}

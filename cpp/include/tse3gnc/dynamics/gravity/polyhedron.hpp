@@ -158,8 +158,52 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     }
   }
 
-  /// Third-derivative coupling term of the wrench (field.hpp): not provided (zero), ~1e-10 of the force.
-  Vec3<S> coupling_gradient(const Vec3<S>&, const Mat3<S>&) const noexcept { return Vec3<S>::Zero(); }
+  /// grad_x tr((H - H_pm) J) for a symmetric J (field.hpp), from H = G rho (sum_e E_e L_e - sum_f F_f
+  /// omega_f): grad L_e = 2 e (u_i + u_j)/(s^2 - e^2), u the unit vectors from x to the edge ends, s = r_i +
+  /// r_j; grad omega_f = sum over the face's edges (p, q) of (r_p x r_q)(r_p + r_q)/(r_p r_q (r_p r_q +
+  /// r_p.r_q)), r = corner - x (the field of a unit current around the face); minus the point-mass part.
+  Vec3<S> coupling_gradient(const Vec3<S>& x, const Mat3<S>& J) const noexcept {
+    const Data& D = *d_;
+    Block gx = Block::Zero(), gy = gx, gz = gx;
+    const S jxx = J(0, 0), jyy = J(1, 1), jzz = J(2, 2), jxy = J(0, 1) + J(1, 0), jxz = J(0, 2) + J(2, 0),
+            jyz = J(1, 2) + J(2, 1);
+    for (size_t b = 0; b < D.ex[0].size() / B; ++b) {
+      const size_t o = b * B;
+      auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+      const Block rix = ld(D.ex[0]) - x.x(), riy = ld(D.ex[1]) - x.y(), riz = ld(D.ex[2]) - x.z();
+      const Block rjx = ld(D.ex[3]) - x.x(), rjy = ld(D.ex[4]) - x.y(), rjz = ld(D.ex[5]) - x.z();
+      const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
+      const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
+      const Block len = ld(D.elen), s = ri + rj;
+      const Block tEJ = ld(D.E[0]) * jxx + ld(D.E[1]) * jyy + ld(D.E[2]) * jzz + ld(D.E[3]) * jxy +
+                        ld(D.E[4]) * jxz + ld(D.E[5]) * jyz;
+      const Block k = tEJ * 2 * len / ((s - len) * (s + len));
+      gx += k * (rix / ri + rjx / rj), gy += k * (riy / ri + rjy / rj), gz += k * (riz / ri + rjz / rj);
+    }
+    for (size_t b = 0; b < D.fx[0].size() / B; ++b) {
+      const size_t o = b * B;
+      auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+      const Block nx = ld(D.fn[0]), ny = ld(D.fn[1]), nz = ld(D.fn[2]);
+      const Block tFJ = nx * nx * J(0, 0) + ny * ny * J(1, 1) + nz * nz * J(2, 2) + nx * ny * jxy +
+                        nx * nz * jxz + ny * nz * jyz;
+      Block wx = Block::Zero(), wy = wx, wz = wx;
+      for (int e = 0; e < 3; ++e) {
+        const int p = e, q = (e + 1) % 3;
+        const Block px = ld(D.fx[3 * p]) - x.x(), py = ld(D.fx[3 * p + 1]) - x.y(),
+                    pz = ld(D.fx[3 * p + 2]) - x.z();
+        const Block qx = ld(D.fx[3 * q]) - x.x(), qy = ld(D.fx[3 * q + 1]) - x.y(),
+                    qz = ld(D.fx[3 * q + 2]) - x.z();
+        const Block rp = (px * px + py * py + pz * pz).sqrt(), rq = (qx * qx + qy * qy + qz * qz).sqrt();
+        const Block prq = rp * rq;
+        // Padding faces (all corners at one point) give 0/0 here; their tFJ is 0, so mask them out.
+        const Block den = prq * (prq + px * qx + py * qy + pz * qz);
+        const Block f = (den > S(0)).select((rp + rq) / den, Block::Zero());
+        wx += f * (py * qz - pz * qy), wy += f * (pz * qx - px * qz), wz += f * (px * qy - py * qx);
+      }
+      gx -= tFJ * wx, gy -= tFJ * wy, gz -= tFJ * wz;  // the -F omega term, grad omega = w
+    }
+    return G_rho_ * Vec3<S>(gx.sum(), gy.sum(), gz.sum()) - detail::point_mass_coupling_gradient(mu(), x, J);
+  }
 
  private:
   explicit Polyhedron(const TriMesh& m) {
