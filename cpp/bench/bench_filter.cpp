@@ -7,6 +7,8 @@
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 #include <cstdio>
+#include <ctime>
+#include <string>
 #include <vector>
 
 #include "bench.hpp"
@@ -72,6 +74,24 @@ void run(const char* name, const Field& field, dynamics::Method method, int subs
       },
       4000, 7);
   bench::report(name, ns / 1000, "us");
+  // Thread CPU time as well: on a shared, loaded machine the wall-clock median includes time spent
+  // descheduled.
+  timespec c0{}, c1{};
+  const int n = 2000;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+  for (int k = 0; k < n; ++k) {
+    if (i == K) {
+      f = fresh;
+      i = 0;
+    }
+    f.predict(Vec6<double>::Zero(), 0.1);
+    bench::keep(f.update(z[i]).nis);
+    ++i;
+  }
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+  const double cpu_us = ((c1.tv_sec - c0.tv_sec) * 1e9 + (c1.tv_nsec - c0.tv_nsec)) / 1000.0 / n;
+  const std::string cpu_name = std::string(name) + "_cpu";
+  bench::report(cpu_name.c_str(), cpu_us, "us");
 }
 
 }  // namespace
