@@ -30,39 +30,61 @@ namespace tse3gnc::dynamics {
 
 inline constexpr int kLgviMaxNewton = 30;
 
-/// Solve h Pi^ = F J_d - J_d F^T for F (Cayley-Newton). Returns false if Newton did not converge.
+/// Solve h Pi^ = F J_d - J_d F^T for F (Cayley-Newton), with Jinv = J^-1 given. False if not converged.
 template <class S>
-inline bool lgvi_solve_rotation(const Mat3<S>& J, const Vec3<S>& hPi, Mat3<S>& F) noexcept {
-  using std::abs;
-  const Mat3<S> Jinv2 = J.inverse() / S(2);
+inline bool lgvi_solve_rotation(const Mat3<S>& J, const Mat3<S>& Jinv, const Vec3<S>& hPi,
+                                Mat3<S>& F) noexcept {
   // Second-order start: f = (2J)^-1 (h Pi + h Pi x f) with f on the right from first order.
-  Vec3<S> f = Jinv2 * hPi;
-  f += Jinv2 * hPi.cross(f);
+  Vec3<S> f = (Jinv * hPi) / S(2);
+  f += (Jinv * hPi.cross(f)) / S(2);
   const S tiny = std::numeric_limits<S>::min();
+  Mat3<S> DGinv = Mat3<S>::Zero();  // set on the first (Newton) iteration
   bool converged = false;
   for (int it = 0; it < kLgviMaxNewton; ++it) {
     const S pf = hPi.dot(f);
     const Vec3<S> G = hPi + hPi.cross(f) + pf * f - 2 * (J * f);
-    Mat3<S> DG = so3::hat<S>(hPi) + f * hPi.transpose() - 2 * J;
-    DG.diagonal().array() += pf;
-    const Vec3<S> df = DG.inverse() * G;
-    if (!df.allFinite()) return false;
+    // Newton on the first iteration and every third one; chord steps (the same Jacobian) in between: from the
+    // second-order start the Jacobian hardly changes, so a chord step converges as fast as a Newton step.
+    const bool newton = it % 3 == 0;
+    if (newton) {
+      Mat3<S> DG = so3::hat<S>(hPi) + f * hPi.transpose() - 2 * J;
+      DG.diagonal().array() += pf;
+      DGinv = DG.inverse();
+    }
+    const Vec3<S> df = DGinv * G;
     f -= df;
-    // Quadratic convergence with a constant ~|f|^2 (G'' ~ h Pi ~ 2 J f): after a relative correction eps the
-    // error left is ~ |f|^2 eps^2, below round-off once |f| eps <= 1e-9 (eps <= 1e-4 keeps it in the
-    // quadratic regime). The check costs nothing and saves the last iteration.
+    // After a Newton correction eps (relative) the error left is ~ |f|^2 eps^2 (G'' ~ h Pi ~ 2 J f), after a
+    // chord correction ~ |f| eps_prev eps: both below round-off under these bounds (eps <= 1e-4 keeps the
+    // iteration in its asymptotic regime). Testing them costs nothing and saves the last iteration.
     const S fn = f.cwiseAbs().maxCoeff();
     const S eps_rel = df.cwiseAbs().maxCoeff() / (fn + tiny);
-    if (eps_rel <= S(1e-4) && eps_rel * std::max(fn, S(1e-7)) <= S(1e-9)) {
+    if (!(eps_rel == eps_rel)) return false;  // NaN: singular Jacobian
+    const S bound = newton ? S(1e-9) : S(1e-12);
+    if (eps_rel <= S(1e-4) && eps_rel * std::max(fn, S(1e-7)) <= bound) {
       converged = true;
       break;
     }
   }
   if (!converged || !f.allFinite()) return false;
-  // cay(f) = I + 2/(1 + |f|^2) (f^ + f^ f^).
-  const Mat3<S> K = so3::hat<S>(f);
-  F = Mat3<S>::Identity() + (S(2) / (1 + f.squaredNorm())) * (K + K * K);
+  // cay(f) = I + 2/(1 + |f|^2) (f^ + f^ f^), with f^ f^ = f f^T - |f|^2 I.
+  const S f2 = f.squaredNorm();
+  const S c = S(2) / (1 + f2);
+  F = (c * f) * f.transpose();
+  F.diagonal().array() += 1 - c * f2;
+  const Vec3<S> cf = c * f;
+  F(0, 1) -= cf(2);
+  F(1, 0) += cf(2);
+  F(0, 2) += cf(1);
+  F(2, 0) -= cf(1);
+  F(1, 2) -= cf(0);
+  F(2, 1) += cf(0);
   return true;
+}
+
+/// As above, inverting J here.
+template <class S>
+inline bool lgvi_solve_rotation(const Mat3<S>& J, const Vec3<S>& hPi, Mat3<S>& F) noexcept {
+  return lgvi_solve_rotation<S>(J, Mat3<S>(J.inverse()), hPi, F);
 }
 
 namespace detail {
@@ -77,15 +99,61 @@ inline Mat3<S> polish_rotation(const Mat3<S>& R) noexcept {
   return R * E / S(2);
 }
 
+/// cos and sin of the body's rotation angle at t and at t + h; the second from the first by the small
+/// rotation spin_rate h (a series below 1e-3 rad, exact to 1e-21), so a step costs one sincos.
+template <class S>
+struct SpinPair {
+  S c0, s0, c1, s1;
+  SpinPair(S spin_rate, S t, S h) noexcept {
+    using std::cos;
+    using std::sin;
+    const S a = spin_rate * t, d = spin_rate * h;
+    c0 = cos(a);
+    s0 = sin(a);
+    S cd, sd;
+    if (std::abs(d) < S(1e-3)) {
+      const S d2 = d * d;
+      cd = 1 - d2 / 2 * (1 - d2 / 12);
+      sd = d * (1 - d2 / 6 * (1 - d2 / 20));
+    } else {
+      cd = cos(d);
+      sd = sin(d);
+    }
+    c1 = c0 * cd - s0 * sd;
+    s1 = s0 * cd + c0 * sd;
+  }
+};
+
+/// The gravity wrench at (R, r) with R_NB = Rz(angle), given by (c, s); false if r is in the invalid domain.
+template <class S, class Field>
+inline bool wrench_cs(const Field& f, const RigidBody<S>& body, S c, S s, const Mat3<S>& R, const Vec3<S>& r,
+                      Vec6<S>& w) noexcept {
+  // R_NB^T v = [c v0 + s v1, -s v0 + c v1, v2], row by row for R.
+  const Vec3<S> r_B(c * r(0) + s * r(1), -s * r(0) + c * r(1), r(2));
+  if (f.inside(r_B)) return false;
+  Mat3<S> R_SB;
+  R_SB.row(0) = c * R.row(0) + s * R.row(1);
+  R_SB.row(1) = -s * R.row(0) + c * R.row(1);
+  R_SB.row(2) = R.row(2);
+  w = gravity_wrench<S>(f, body, R_SB, r_B);
+  return true;
+}
+
 /// The gravity wrench at (t, R, r), or false if r lies in the field's invalid domain.
 template <class S, class Field>
 inline bool wrench_N(const Field& f, const RigidBody<S>& body, S spin_rate, S t, const Mat3<S>& R,
                      const Vec3<S>& r, Vec6<S>& w) noexcept {
-  const Mat3<S> R_NB = rotation_NB(spin_rate, t);
-  const Vec3<S> r_B = R_NB.transpose() * r;
-  if (f.inside(r_B)) return false;
-  w = gravity_wrench<S>(f, body, R_NB.transpose() * R, r_B);
-  return true;
+  using std::cos;
+  using std::sin;
+  return wrench_cs(f, body, cos(spin_rate * t), sin(spin_rate * t), R, r, w);
+}
+
+/// NaN and Inf propagate through a sum, so one isfinite covers the state (a finite state whose entries sum
+/// past the overflow threshold, 1e308, is refused too).
+template <class S>
+inline bool finite_state(const State<S>& x) noexcept {
+  using std::isfinite;
+  return isfinite(x.R.sum() + x.r.sum() + x.omega.sum() + x.v.sum());
 }
 }  // namespace detail
 
@@ -95,30 +163,32 @@ inline Status lgvi_step(const RigidBody<S>& body, const Field& f, detail::nd<S> 
                         const detail::nd<Vec6<S>>& u_c, detail::nd<S> dt, State<S>& x) noexcept {
   using std::isfinite;
   if (!isfinite(dt) || !(dt > S(0)) || !isfinite(t) || !isfinite(spin_rate)) return Status::invalid_argument;
-  if (!x.all_finite() || !u_c.allFinite()) return Status::non_finite_input;
+  if (!detail::finite_state(x) || !isfinite(u_c.sum())) return Status::non_finite_input;
   const S h = dt;
   const S m = body.mass;
+  const detail::SpinPair<S> sc(spin_rate, t, h);
   Vec6<S> w0;
-  if (!detail::wrench_N(f, body, spin_rate, t, x.R, x.r, w0)) return Status::inside_body;
+  if (!detail::wrench_cs(f, body, sc.c0, sc.s0, x.R, x.r, w0)) return Status::inside_body;
   w0 += u_c;
   const Vec3<S> F0 = x.R * w0.template tail<3>();  // in N
   const Vec3<S> vN = x.R * x.v;
   const Vec3<S> Pi = body.J * x.omega + (h / 2) * w0.template head<3>();
+  const Mat3<S> Jinv = body.J.inverse();  // fixed-size 3x3: closed form, no allocation
   Mat3<S> Fk;
-  if (!lgvi_solve_rotation<S>(body.J, Vec3<S>(h * Pi), Fk)) return Status::not_converged;
+  if (!lgvi_solve_rotation<S>(body.J, Jinv, Vec3<S>(h * Pi), Fk)) return Status::not_converged;
   const Mat3<S> R1 = detail::polish_rotation<S>(x.R * Fk);
   const Vec3<S> r1 = x.r + h * vN + (h * h / (2 * m)) * F0;
   Vec6<S> w1;
-  if (!detail::wrench_N(f, body, spin_rate, t + h, R1, r1, w1)) return Status::inside_body;
+  if (!detail::wrench_cs(f, body, sc.c1, sc.s1, R1, r1, w1)) return Status::inside_body;
   w1 += u_c;
   const Vec3<S> Jw1 = Fk.transpose() * Pi + (h / 2) * w1.template head<3>();
   const Vec3<S> vN1 = vN + (h / (2 * m)) * (F0 + R1 * w1.template tail<3>());
   State<S> y;
   y.R = R1;
   y.r = r1;
-  y.omega = body.J.inverse() * Jw1;  // fixed-size 3x3: closed-form inverse, no allocation
+  y.omega = Jinv * Jw1;
   y.v = R1.transpose() * vN1;
-  if (!y.all_finite()) return Status::non_finite_input;
+  if (!detail::finite_state(y)) return Status::non_finite_input;
   x = y;
   return Status::ok;
 }

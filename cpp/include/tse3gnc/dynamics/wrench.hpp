@@ -80,8 +80,12 @@ inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const de
   Vec3<S> F_B = (-m * mu * ir3) * ((1 + k) * r_B + (3 * ir2 / m) * Jx) + m * (a + mu * ir3 * r_B);
   if constexpr (detail::has_coupling<Field, S>::value) F_B -= f.coupling_gradient(r_B, J_B) / 2;
   Vec6<S> w;
-  // M_S = R^T axial2(J_B H): the axial vector of an antisymmetric part transforms as a vector.
-  w.template head<3>() = R_SB.transpose() * detail::axial2<S>(J_B * H);
+  // M_S = R^T axial2(J_B H): the axial vector of an antisymmetric part transforms as a vector. Only the six
+  // off-diagonal entries of J_B H are needed: row i of J_B (= column i, symmetric) times column j of H.
+  const Vec3<S> ax(J_B.col(2).dot(H.col(1)) - J_B.col(1).dot(H.col(2)),
+                   J_B.col(0).dot(H.col(2)) - J_B.col(2).dot(H.col(0)),
+                   J_B.col(1).dot(H.col(0)) - J_B.col(0).dot(H.col(1)));
+  w.template head<3>() = R_SB.transpose() * ax;
   w.template tail<3>() = R_SB.transpose() * F_B;
   return w;
 }
