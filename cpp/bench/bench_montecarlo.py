@@ -45,6 +45,7 @@ def throughput(scenario: Scenario, workers: int, runs: int, tmp: Path) -> float:
         threads_per_worker=1,
         processes=True,
         dashboard_address=None,
+        scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
         silence_logs=logging.ERROR,
     )
     try:

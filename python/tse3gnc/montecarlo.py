@@ -748,6 +748,8 @@ def _run_dask(
             threads_per_worker=1,
             processes=True,
             dashboard_address=None,
+            # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
+            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
             silence_logs=logging.ERROR,
         )
         client = Client(cluster)

@@ -298,7 +298,12 @@ def test_a_killed_worker_has_its_runs_retried(tmp_path):
     s = _small(30.0)
     runs = 60
     cluster = LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+        silence_logs=logging.ERROR,
     )
     try:
         with Client(cluster) as client:
