@@ -389,6 +389,22 @@ def _none_if_nan(x: float) -> float | None:
     return None if x is None or not math.isfinite(x) else float(x)
 
 
+def _nanquantile_cols(x: np.ndarray, qs: Sequence[float]) -> np.ndarray:
+    """np.nanquantile(x, qs, axis=0) (linear interpolation), vectorised: numpy's loops over the columns."""
+    v = np.sort(np.asarray(x, dtype=float), axis=0)  # NaN sort last
+    n = np.isfinite(v).sum(axis=0)
+    out = np.full((len(qs), v.shape[1]), np.nan)
+    has = n > 0
+    cols = np.nonzero(has)[0]
+    for j, q in enumerate(qs):
+        pos = q * (n[has] - 1)
+        lo = np.floor(pos).astype(int)
+        hi = np.minimum(lo + 1, n[has] - 1)
+        w = pos - lo
+        out[j, has] = (1 - w) * v[lo, cols] + w * v[hi, cols]
+    return out
+
+
 def campaign_statistics(
     out: str | Path, runs: int | None = None, figures: bool = True, level: float = 0.95
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
@@ -501,7 +517,7 @@ def campaign_statistics(
         summary["nees_band_final"] = [float(nees["lo"][-1]), float(nees["hi"][-1])]
     stats: dict[str, np.ndarray] = {"t": t, "rms_err": np.sqrt(err2 / cnt), "mean_sigma": np.sqrt(var / cnt)}
     for key in ("pos_err", "att_err", "est_pos_err", "est_att_err"):
-        stats[key] = np.nanquantile(series[key], [0.05, 0.5, 0.95], axis=0)
+        stats[key] = _nanquantile_cols(series[key], (0.05, 0.5, 0.95))
     for name, c in (("nees", nees), ("nis", nis)):
         if c is not None:
             for part in ("mean", "count", "lo", "hi"):

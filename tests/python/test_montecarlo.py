@@ -79,6 +79,18 @@ def test_nees_band_detects_an_optimistic_filter():
     assert np.mean(c["mean"] < c["lo"]) > 0.9
 
 
+def test_envelope_quantiles_match_numpy_nanquantile():
+    rng = np.random.default_rng(4)
+    x = rng.standard_normal((37, 300))
+    x[rng.random(x.shape) < 0.2] = np.nan  # runs that stopped early leave NaN
+    x[:, 3] = np.nan
+    x[:36, 4] = np.nan
+    with np.errstate(invalid="ignore"), pytest.warns(RuntimeWarning):
+        want = np.nanquantile(x, [0.05, 0.5, 0.95], axis=0)
+    got = mc._nanquantile_cols(x, (0.05, 0.5, 0.95))
+    np.testing.assert_allclose(got, want, rtol=1e-13, atol=0, equal_nan=True)
+
+
 # --------------------------------------------------------------------------------------------------
 # Seeds and dispersions
 
