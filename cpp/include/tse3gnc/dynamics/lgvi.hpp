@@ -104,13 +104,13 @@ inline Mat3<S> polish_rotation(const Mat3<S>& R) noexcept {
 template <class S>
 struct SpinPair {
   S c0, s0, c1, s1;
+  S cd, sd;  // the small rotation spin_rate h
   SpinPair(S spin_rate, S t, S h) noexcept {
     using std::cos;
     using std::sin;
     const S a = spin_rate * t, d = spin_rate * h;
     c0 = cos(a);
     s0 = sin(a);
-    S cd, sd;
     if (std::abs(d) < S(1e-3)) {
       const S d2 = d * d;
       cd = 1 - d2 / 2 * (1 - d2 / 12);

@@ -40,16 +40,20 @@ inline Status rkmk4_step(const RigidBody<S>& body, const Field& f, detail::nd<S>
                          const detail::nd<Vec6<S>>& u_c, detail::nd<S> dt, State<S>& x) noexcept {
   using std::isfinite;
   if (!isfinite(dt) || !(dt > S(0)) || !isfinite(t) || !isfinite(spin_rate)) return Status::invalid_argument;
-  if (!x.all_finite() || !u_c.allFinite()) return Status::non_finite_input;
+  if (!detail::finite_state(x) || !isfinite(u_c.sum())) return Status::non_finite_input;
   const Mat3<S> Jinv = body.J.inverse();
   const S im = S(1) / body.mass;
   const S h = dt;
   const Vec6<S> V0 = x.twist();
+  // The body's rotation at t, t + h/2 and t + h from one sincos (then twice the small rotation spin h/2).
+  const detail::SpinPair<S> half(spin_rate, t, h / 2);
+  const S c2 = half.c1 * half.cd - half.s1 * half.sd, s2 = half.s1 * half.cd + half.c1 * half.sd;
 
-  // V_dot at a stage (t_s, R_s, r_s, V_s); false if inside the field's domain.
-  auto accel = [&](S ts, const Mat3<S>& Rs, const Vec3<S>& rs, const Vec6<S>& Vs, Vec6<S>& out) noexcept {
+  // V_dot at a stage (c_s, s_s, R_s, r_s, V_s); false if inside the field's domain.
+  auto accel = [&](S cs, S ss, const Mat3<S>& Rs, const Vec3<S>& rs, const Vec6<S>& Vs,
+                   Vec6<S>& out) noexcept {
     Vec6<S> w;
-    if (!detail::wrench_N(f, body, spin_rate, ts, Rs, rs, w)) return false;
+    if (!detail::wrench_cs(f, body, cs, ss, Rs, rs, w)) return false;
     w += u_c;
     const Vec3<S> om = Vs.template head<3>(), v = Vs.template tail<3>();
     out.template head<3>() = Jinv * ((body.J * om).cross(om) + w.template head<3>());
@@ -67,25 +71,25 @@ inline Status rkmk4_step(const RigidBody<S>& body, const Field& f, detail::nd<S>
   Vec6<S> L1, L2, L3, L4;
   // Stage 1: xi = 0.
   const Vec6<S> K1 = V0;
-  if (!accel(t, x.R, x.r, V0, L1)) return Status::inside_body;
+  if (!accel(half.c0, half.s0, x.R, x.r, V0, L1)) return Status::inside_body;
   // Stage 2.
   Vec6<S> xi = (h / 2) * K1;
   Vec6<S> Vs = V0 + (h / 2) * L1;
   const Vec6<S> K2 = detail::dexpinv_right<S>(xi, Vs);
   pose_at(xi, Rs, rs);
-  if (!accel(t + h / 2, Rs, rs, Vs, L2)) return Status::inside_body;
+  if (!accel(half.c1, half.s1, Rs, rs, Vs, L2)) return Status::inside_body;
   // Stage 3.
   xi = (h / 2) * K2;
   Vs = V0 + (h / 2) * L2;
   const Vec6<S> K3 = detail::dexpinv_right<S>(xi, Vs);
   pose_at(xi, Rs, rs);
-  if (!accel(t + h / 2, Rs, rs, Vs, L3)) return Status::inside_body;
+  if (!accel(half.c1, half.s1, Rs, rs, Vs, L3)) return Status::inside_body;
   // Stage 4.
   xi = h * K3;
   Vs = V0 + h * L3;
   const Vec6<S> K4 = detail::dexpinv_right<S>(xi, Vs);
   pose_at(xi, Rs, rs);
-  if (!accel(t + h, Rs, rs, Vs, L4)) return Status::inside_body;
+  if (!accel(c2, s2, Rs, rs, Vs, L4)) return Status::inside_body;
 
   xi = (h / 6) * (K1 + 2 * K2 + 2 * K3 + K4);
   const Vec6<S> V1 = V0 + (h / 6) * (L1 + 2 * L2 + 2 * L3 + L4);
@@ -94,7 +98,7 @@ inline Status rkmk4_step(const RigidBody<S>& body, const Field& f, detail::nd<S>
   y.R = detail::polish_rotation<S>(y.R);
   y.omega = V1.template head<3>();
   y.v = V1.template tail<3>();
-  if (!y.all_finite()) return Status::non_finite_input;
+  if (!detail::finite_state(y)) return Status::non_finite_input;
   x = y;
   return Status::ok;
 }
