@@ -14,7 +14,13 @@
 // The implicit equation is solved in the Cayley parameter F = (I + f^)(I - f^)^-1, for which it reads
 //   G(f) = h Pi + h Pi x f + (h Pi . f) f - 2 J f = 0
 // (multiply h Pi^ = F J_d - J_d F^T by (I - f^) on the left and (I + f^) on the right): a polynomial, no
-// trigonometry, solved by Newton to round-off in a handful of iterations.
+// trigonometry, solved by Newton (chord steps between Newton steps) to round-off: two iterations for the
+// Table 2 tumble at dt = 0.01 s. The discrete map has a solution only while the step's rotation is
+// moderate (for an isotropic body sin(angle) = |h Pi|/J, so |omega| dt <= 1); beyond it: not_converged.
+//
+// In a spinning field the potential depends on t; the splitting is then symplectic on the extended phase
+// space and equivariant under the joint rotation of space and time, so the Jacobi integral
+// E - spin_rate e_z . L is the quantity whose error stays bounded.
 #pragma once
 
 #include <algorithm>
