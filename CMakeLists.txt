@@ -76,7 +76,8 @@ if(TSE3GNC_BUILD_BENCH)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench)
     target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
-    target_compile_options(${name} PRIVATE -O3 -march=native)
+    # GCC 12 reports a false maybe-uninitialized inside its own AVX-512 intrinsics under -march=native.
+    target_compile_options(${name} PRIVATE -O3 -march=native -Wno-maybe-uninitialized)
   endforeach()
 endif()
 
@@ -90,7 +91,7 @@ if(TSE3GNC_BUILD_PYTHON OR SKBUILD)
   target_link_libraries(_core PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
   target_compile_options(_core PRIVATE -O3)
   if(TSE3GNC_NATIVE)
-    target_compile_options(_core PRIVATE -march=native)
+    target_compile_options(_core PRIVATE -march=native -Wno-maybe-uninitialized)  # see the benchmarks above
   endif()
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION tse3gnc)
