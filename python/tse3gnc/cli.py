@@ -148,6 +148,9 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:  # scenario and argument errors: one clear line, no traceback
         print(f"tse3gnc: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # finished runs are already on disk; rerun the same command to resume
+        print("tse3gnc: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
