@@ -342,6 +342,7 @@ py::dict results(const Loop& loop) {
   out["filter_status"] = rows(r.status, n, {}).attr("astype")("int8");
   out["u"] = rows(r.u, n, {6});
   out["surface_level"] = rows(r.level, n, {});
+  out["track_dist"] = rows(r.track_dist, n, {});
   out["wall_s"] = loop.wall_seconds();
   out["termination"] = std::string(sim::to_string(loop.termination()));
   out["collided"] = loop.collided();

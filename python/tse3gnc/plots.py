@@ -148,13 +148,13 @@ def tracking(result: Any, path: Path) -> None:
 
     d = result.data
     t = d["t"]
-    pos = np.linalg.norm(d["true_r"] - d["ref_r"], axis=1)
+    pos = d["track_dist"] if "track_dist" in d else np.linalg.norm(d["true_r"] - d["ref_r"], axis=1)
     att = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", d["ref_R"], d["true_R"])))
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     a1.semilogy(t, np.maximum(pos, 1e-6), color="k", lw=0.8)
     a1.axhline(0.05 * pos[0], color="tab:orange", ls="--", lw=0.8, label="5 %")
     a1.axhline(0.01 * pos[0], color="tab:red", ls="--", lw=0.8, label="1 %")
-    a1.set_ylabel("|r - r_ref| [m]")
+    a1.set_ylabel("distance to reference [m]")
     a1.legend(fontsize=8)
     a2.semilogy(t, np.maximum(att, 1e-8), color="k", lw=0.8)
     a2.axhline(5, color="tab:orange", ls="--", lw=0.8, label="5 deg")

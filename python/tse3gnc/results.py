@@ -39,7 +39,13 @@ SUMMARY_KEYS = (
     "collided",
     "t_collision_s",
     "min_surface_level",
+    "updates_gated",
+    "meas_dropped",
+    "meas_repeated",
 )
+
+#: filter_status codes (tse3gnc::Status in conventions.hpp).
+_STATUS_GATED = 4
 
 #: Estimation statistics (3-sigma fraction, RMS, NEES) skip the first seconds of the run.
 STATS_AFTER_S = 20.0
@@ -72,7 +78,8 @@ def _none_if_nan(x: float) -> float | None:
 def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -> dict[str, Any]:
     """The run summary (see SUMMARY_KEYS) from the raw arrays of the closed loop."""
     t = data["t"]
-    pos_err = np.linalg.norm(data["true_r"] - data["ref_r"], axis=1)
+    # Distance to the reference point (hover) or to the reference orbit (closest point), from the C++ loop.
+    pos_err = data["track_dist"] if "track_dist" in data else np.linalg.norm(data["true_r"] - data["ref_r"], axis=1)
     att_err = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", data["ref_R"], data["true_R"])))
     e0 = float(pos_err[0])
     late = t >= 0.5 * t[-1]
@@ -124,6 +131,21 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
         "collided": bool(data.get("collided", False)),
         "t_collision_s": _first_time(t, data.get("surface_level"), 1.0),
         "min_surface_level": _none_if_nan(float(np.min(data["surface_level"]))) if "surface_level" in data else None,
+        **_fault_flags(data),
+    }
+
+
+def _fault_flags(data: dict[str, np.ndarray]) -> dict[str, int]:
+    """Fault indicators (issue 8): gated updates, missing measurements, and measurements bit-identical to the
+    previous one (a real sensor's noise never repeats exactly: a stuck sensor, which a NIS gate cannot see)."""
+    ok = np.asarray(data.get("meas_ok", np.ones(len(data["t"]), bool)), bool)
+    status = np.asarray(data.get("filter_status", np.zeros(len(data["t"]))))
+    meas = np.asarray(data["meas"])
+    same = np.all(meas[1:] == meas[:-1], axis=1) & ok[1:] & ok[:-1]
+    return {
+        "updates_gated": int(np.count_nonzero(status == _STATUS_GATED)),
+        "meas_dropped": int(np.count_nonzero(~ok)),
+        "meas_repeated": int(np.count_nonzero(same)),
     }
 
 
@@ -149,6 +171,7 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
         "true_R": "1", "est_R": "1", "ref_R": "1",
         "meas": "mixed: rad, m, rad/s, m/s", "err": "mixed: rad, m, rad/s, m/s", "sigma": "mixed: rad, m, rad/s, m/s",
         "moment": "N m", "force": "N", "nis": "1", "nees": "1", "pos_err": "m", "att_err": "deg",
+        "track_dist": "m", "surface_level": "1",
     }
     desc = {
         "true_r": "true position of the centre of mass in N",
@@ -174,6 +197,8 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
         "nees": "normalised estimation error squared after the update",
         "pos_err": "distance between true and reference positions",
         "att_err": "angle between true and reference attitudes",
+        "track_dist": "distance from the true position to the reference point (hover) or orbit (orbit)",
+        "surface_level": "(x/a)^2 + (y/b)^2 + (z/c)^2 of the true position in B: < 1 inside the body",
     }
     ds = xr.Dataset(coords={"time": data["t"], "axis": ["x", "y", "z"], "component": _COMPONENTS})
     for name, arr in data.items():

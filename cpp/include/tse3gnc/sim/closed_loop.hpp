@@ -117,7 +117,8 @@ class ClosedLoop {
 
   /// Per-sample record; arrays are K x width, row-major, K = number of filter steps + 1.
   struct Record {
-    std::vector<double> t, true_state, est_state, meas, meas_ok, sigma, err, nis, nees, status, ref, u, level;
+    std::vector<double> t, true_state, est_state, meas, meas_ok, sigma, err, nis, nees, status, ref, u, level,
+        track_dist;  ///< true distance to the reference: to the point (hover) or to the whole orbit
   };
   static constexpr int kStateWidth = 18;  ///< R (9, row-major), r, omega, v
   static constexpr int kRefWidth = 15;    ///< R (9), r, v
@@ -151,6 +152,7 @@ class ClosedLoop {
     alloc(rec_.ref, kRefWidth);
     alloc(rec_.u, 6);
     alloc(rec_.level, 1);
+    alloc(rec_.track_dist, 1);
     if (cfg.gate_probability > 0 && cfg.gate_probability < 1)
       ukf_.set_gate(filter::chi2_quantile(cfg.gate_probability, 12.0));
     // Noise square roots, once.
@@ -281,6 +283,10 @@ class ClosedLoop {
     }
     put(rec_.u, i, u_);
     rec_.level[i] = level();
+    // For an orbit the tracking error is the distance to the orbit (continuous closest point), not to the
+    // sampled reference point the controller is handed (whose spacing would add up to half a sample).
+    const auto* orbit = std::get_if<guidance::Orbit<double>>(&cfg_.guidance);
+    rec_.track_dist[i] = orbit ? orbit->distance(x_.r) : (x_.r - ref.r).norm();
     ++recorded_;
   }
 
