@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -108,12 +109,15 @@ inline const char* to_string(Termination t) noexcept {
   return "unknown";
 }
 
-template <class Field>
+/// FilterT: the navigation filter, any class template with the interface of filter::Ukf (an options type,
+/// the constructor (model, x0, P0, Q, R, options), predict, update, state, covariance, reset, set_gate).
+template <class Field, template <class> class FilterT = filter::Ukf>
 class ClosedLoop {
  public:
   using Config = ClosedLoopConfig<Field>;
   using Checked = Domain<Field>;
   using Model = filter::Tse3Model<double, Checked>;
+  using Filter = FilterT<Model>;
 
   /// Per-sample record; arrays are K x width, row-major, K = number of filter steps + 1.
   struct Record {
@@ -128,7 +132,8 @@ class ClosedLoop {
         rng_(cfg.seed),
         truth_field_(cfg.truth_field, cfg.stop_on_collision),
         controller_(cfg.body, cfg.gains, cfg.control),
-        ukf_(make_model(cfg), cfg.x0, Mat12<double>::Identity(), diag_sq(cfg.Q_sigma), diag_sq(cfg.R_sigma), cfg.ukf) {
+        ukf_(make_model(cfg), cfg.x0, Mat12<double>::Identity(), diag_sq(cfg.Q_sigma), diag_sq(cfg.R_sigma),
+             filter_options(cfg)) {
     const double ratio = cfg.filter_dt / cfg.truth_dt;
     n_truth_ = static_cast<int>(std::lround(ratio));
     steps_total_ = static_cast<int>(std::floor(cfg.duration / cfg.filter_dt + 1e-9));
@@ -173,7 +178,7 @@ class ClosedLoop {
   const Record& record() const noexcept { return rec_; }
   const Config& config() const noexcept { return cfg_; }
   const State<double>& truth() const noexcept { return x_; }
-  const filter::Ukf<Model>& filter() const noexcept { return ukf_; }
+  const Filter& filter() const noexcept { return ukf_; }
   /// True once the truth has touched the surface or left the field's domain (flagged or stopped).
   bool collided() const noexcept { return collided_; }
 
@@ -203,6 +208,13 @@ class ClosedLoop {
 
  private:
   static Mat12<double> diag_sq(const Vec12<double>& s) { return s.cwiseAbs2().asDiagonal(); }
+
+  static typename Filter::Options filter_options(const Config& cfg) {
+    if constexpr (std::is_same_v<typename Filter::Options, filter::UkfOptions<double>>)
+      return cfg.ukf;
+    else
+      return typename Filter::Options{};
+  }
 
   static Model make_model(const Config& cfg) {
     Model m;
@@ -338,7 +350,7 @@ class ClosedLoop {
   Checked truth_field_;
   bool collided_ = false;
   control::TrackingController<double> controller_;
-  filter::Ukf<Model> ukf_;
+  Filter ukf_;
   Mat12<double> LQ_;
   State<double> x_;
   Vec12<double> last_meas_;
