@@ -15,11 +15,12 @@ namespace {
 using namespace tse3gnc;
 constexpr std::size_t kN = 1024;  // power of two: the index wraps with a mask
 
-// The machine is shared: the best of several medians is the figure least disturbed by other load.
+// The machine is shared (2 cores): a timing window long enough to be preempted measures the other
+// load. So: many short windows (7 batches of 2048 calls, median, via bench::ns_per_call) and the best.
 template <class F>
-double best_ns(F&& f, long iters, int rounds = 5) {
+double best_ns(F&& f, long /*iters*/, int rounds = 200) {
   double best = 1e300;
-  for (int r = 0; r < rounds; ++r) best = std::min(best, tse3gnc::bench::ns_per_call(f, iters));
+  for (int r = 0; r < rounds; ++r) best = std::min(best, tse3gnc::bench::ns_per_call(f, 2048, 7));
   return best;
 }
 

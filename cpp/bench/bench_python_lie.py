@@ -1,7 +1,8 @@
 """Python per-call and batched cost of tse3gnc.lie (se3_exp, se3_log; also so3_exp/so3_log).
 
-Prints one line per figure, "BENCH <name> <value> <unit>": best of several timeit repeats (the minimum is
-the least disturbed by other load on the machine). Inputs: float64 C-contiguous arrays (the fast path);
+Prints one line per figure, "BENCH <name> <value> <unit>": the best of many short timeit repeats (the
+machine is shared: a long timing window gets preempted and measures the other load; the minimum over short
+windows is the least disturbed). Inputs: float64 C-contiguous arrays (the fast path);
 a list input is timed too, to show the conversion cost.
 
     TSE3GNC_CORE_DIR=build/<dir>/python/tse3gnc PYTHONPATH=python \
@@ -30,7 +31,7 @@ def report(name: str, value: float, unit: str) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10_000, help="batch size (default 1e4)")
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=60)
     args = ap.parse_args()
 
     rng = np.random.default_rng(42)
@@ -55,7 +56,7 @@ def main() -> None:
         "TT": T,
         "noop": lambda a: a,
     }
-    one, rep = 200_000, args.repeat
+    one, rep = 5_000, args.repeat
     report("py_call_overhead_python_function", best("noop(x1)", env, one, rep) * 1e6, "us")
     report("py_se3_exp_call", best("se3_exp(x1)", env, one, rep) * 1e6, "us")
     report("py_se3_log_call", best("se3_log(T1)", env, one, rep) * 1e6, "us")
@@ -63,7 +64,7 @@ def main() -> None:
     report("py_so3_log_call", best("so3_log(R1)", env, one, rep) * 1e6, "us")
     report("py_se3_exp_call_list_input", best("se3_exp(x1_list)", env, one // 4, rep) * 1e6, "us")
     report("py_se3_exp_call_via_module", best("lie.se3_exp(x1)", env, one, rep) * 1e6, "us")
-    nb = max(1, 2_000_000 // args.n)
+    nb = max(1, 20_000 // args.n)
     report(f"py_se3_exp_batch_{args.n}", best("se3_exp(X)", env, nb, rep) / args.n * 1e6, "us/element")
     report(f"py_se3_log_batch_{args.n}", best("se3_log(TT)", env, nb, rep) / args.n * 1e6, "us/element")
 
