@@ -36,18 +36,23 @@ struct ExactEllipsoid : FieldBase<ExactEllipsoid<S>, S> {
     using std::abs;
     using std::max;
     const Vec3<S> x2 = x.cwiseProduct(x);
-    // f(l) = sum x_i^2/(a_i^2 + l) - 1 is convex and decreasing: Newton from a point left of the root
-    // (l >= r^2 - a_max^2 always) climbs monotonically to it.
-    S l = max(S(0), x2.sum() - ax2_.maxCoeff());
+    const S r2 = x2.sum();
+    // f(l) = sum x_i^2/(a_i^2 + l) - 1 is convex and decreasing, and the root is >= lo = r^2 - a_max^2.
+    // Start from the far-field expansion l = r^2 - sum x_i^2 a_i^2 / r^2 (error O(a^4/r^2)): Newton from
+    // the right of the root overshoots once to the left (clamped at lo) and then climbs monotonically.
+    const S lo = max(S(0), r2 - ax2_.maxCoeff());
+    S l = max(lo, r2 - x2.dot(ax2_) / r2);
     for (int it = 0; it < 100; ++it) {
       const Vec3<S> inv = (ax2_.array() + l).inverse().matrix();
       const Vec3<S> t = x2.cwiseProduct(inv);
       const S f = t.sum() - 1;
       const S df = -t.dot(inv);
-      if (!(f > S(0)) || !(df < S(0))) break;
-      const S step = -f / df;
-      l += step;
-      if (step <= 4 * std::numeric_limits<S>::epsilon() * (l + ax2_.minCoeff())) break;
+      if (!(df < S(0))) break;
+      const S l1 = max(lo, l - f / df);
+      const S step = abs(l1 - l);
+      l = l1;
+      // Quadratic convergence, e_{n+1}/l ~ (e_n/l)^2: a relative step below 1e-8 leaves round-off.
+      if (step <= S(1e-8) * (l + ax2_.minCoeff())) break;
     }
     return l;
   }
@@ -56,8 +61,11 @@ struct ExactEllipsoid : FieldBase<ExactEllipsoid<S>, S> {
     using std::sqrt;
     const S l = lambda(x);
     const Vec3<S> A = (ax2_.array() + l).matrix();
-    const Vec3<S> D(carlson_rd(A(1), A(2), A(0)), carlson_rd(A(0), A(2), A(1)), carlson_rd(A(0), A(1), A(2)));
-    if (U) *U = S(1.5) * mu_ * (carlson_rf(A(0), A(1), A(2)) - x.cwiseProduct(x).dot(D) / 3);
+    // R_F and the three R_D share one duplication sequence (carlson.hpp).
+    S rf, rd[3];
+    carlson_rf_rd3(A(0), A(1), A(2), rf, rd);
+    const Vec3<S> D(rd[0], rd[1], rd[2]);
+    if (U) *U = S(1.5) * mu_ * (rf - x.cwiseProduct(x).dot(D) / 3);
     if (a) *a = -mu_ * x.cwiseProduct(D);
     if (H) {
       const Vec3<S> q = x.cwiseQuotient(A);
