@@ -107,6 +107,21 @@ TEST(Carlson, IdentitiesAndPrecision) {
   }
 }
 
+TEST(Carlson, SharedDuplicationMatchesSeparateIntegrals) {
+  // carlson_rf_rd3 runs one duplication sequence for R_F and the three R_D: against the separate routines
+  // in long double, for spreads from nearly equal (the far field) to a factor 1e4.
+  for (auto [p, q, r] :
+       {std::array<double, 3>{5.2556e6, 5.2473e6, 5.2403e6}, std::array<double, 3>{1.0, 2.0, 3.0},
+        std::array<double, 3>{1e-2, 1.0, 1e2}, std::array<double, 3>{7.0, 7.0, 7.0}}) {
+    double rf, rd[3];
+    carlson_rf_rd3(p, q, r, rf, rd);
+    EXPECT_NEAR(rf / static_cast<double>(carlson_rf<long double>(p, q, r)), 1.0, 5e-16);
+    EXPECT_NEAR(rd[0] / static_cast<double>(carlson_rd<long double>(q, r, p)), 1.0, 5e-16);
+    EXPECT_NEAR(rd[1] / static_cast<double>(carlson_rd<long double>(p, r, q)), 1.0, 5e-16);
+    EXPECT_NEAR(rd[2] / static_cast<double>(carlson_rd<long double>(p, q, r)), 1.0, 5e-16);
+  }
+}
+
 TEST(PointMassField, DerivativesAndInside) {
   const PointMass<double> f(kMu);
   for (const auto& x : test_points()) check_derivatives(f, x);
