@@ -1,0 +1,184 @@
+"""tse3gnc.filter_baselines: the Lie-group EKF from Python. Same interface and propagation as the Ukf, the
+Jacobians against central differences computed here with numpy (an independent lift/retraction), the EKF
+against the UKF when the problem is linear enough, argument validation, and a small Monte Carlo NEES check
+(the 100-run consistency test runs in C++, tests/cpp/test_ekf.cpp)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
+
+MU = 5.2
+SPIN = 2 * np.pi / (4.296 * 3600)
+
+
+def bennu():
+    return gravity.Degree2(MU, -0.0279809, 0.0051688, 282.5)
+
+
+def body():
+    return dynamics.RigidBody(60.0, np.array([4.97, 6.16, 8.37]))
+
+
+def x0():
+    R = Rotation.from_rotvec(np.radians([-30.0, -25.0, 18.0])).as_matrix()
+    r = np.array([1600.0, -1300.0, -1000.0])
+    v = R.T @ (np.sqrt(MU / np.linalg.norm(r)) * np.array([0.3, 1.0, 0.1]))
+    w = np.radians([115.0, 60.0, 96.0])
+    return (R, r, w, v)
+
+
+def variances(s_th, s_r, s_w, s_v):
+    return np.repeat(np.array([s_th, s_r, s_w, s_v]) ** 2, 3)
+
+
+Q = variances(1e-3, 0.1, 1e-3, 1e-2)
+RN = variances(0.02, 5.0, 0.01, 0.05)
+P0 = variances(0.05, 20.0, 0.02, 0.1)
+
+
+def args(**kw):
+    a = dict(body=body(), field=bennu(), spin_rate=SPIN, Q=Q, R=RN, x0=x0(), P0=P0)
+    a.update(kw)
+    return a
+
+
+def se3_exp(xi):
+    """SE(3) exponential in numpy (rotation first): R = exp(th^), t = J_l(th) rho."""
+    th, rho = xi[:3], xi[3:]
+    a = np.linalg.norm(th)
+    R = Rotation.from_rotvec(th).as_matrix()
+    K = np.array([[0, -th[2], th[1]], [th[2], 0, -th[0]], [-th[1], th[0], 0]])
+    if a < 1e-8:
+        Jl = np.eye(3) + K / 2
+    else:
+        Jl = np.eye(3) + (1 - np.cos(a)) / a**2 * K + (a - np.sin(a)) / a**3 * K @ K
+    return R, Jl @ rho
+
+
+def retract(x, xi):
+    R, r, w, v = x
+    dR, dt = se3_exp(xi[:6])
+    return (R @ dR, r + R @ dt, w + xi[6:9], v + xi[9:])
+
+
+def lift(xh, x):
+    Rh, rh, wh, vh = xh
+    R, r, w, v = x
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = Rh.T @ R, Rh.T @ (r - rh)
+    return np.concatenate([lie.se3_log(T), w - wh, v - vh])
+
+
+def test_same_interface_and_propagation_as_ukf():
+    e = filter_baselines.Ekf(**args())
+    u = filter.Ukf(**args())
+    assert (e.measurement, e.method, e.substeps, e.gate) == (u.measurement, u.method, u.substeps, u.gate)
+    wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
+    for _ in range(5):
+        assert e.predict(wrench, 0.1) == u.predict(wrench, 0.1) == "ok"
+    for a, b in zip(e.state, u.state, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-14, atol=1e-12)
+    assert e.t == u.t
+    res = e.update(filter.measure(x0(), "pose"))
+    assert res.status == "ok" and res["status"] == "ok" and not res.gated
+    assert res.residual.shape == (12,) and res.nis > 0
+    np.linalg.cholesky(e.P)
+
+
+@pytest.mark.parametrize("measurement", ["pose", "se3_log"])
+def test_jacobians_against_central_differences(measurement):
+    f = filter_baselines.Ekf(**args(measurement=measurement, bias=np.linspace(-0.1, 0.1, 12)))
+    u = np.array([0.01, -0.02, 0.005, 0.3, -0.1, 0.2])
+    F, H = f.jacobians(u, 0.1)
+    x = tuple(np.asarray(c) for c in f.state)
+    eps = np.repeat([1e-5, 1e-2, 1e-6, 1e-5], 3)
+    scale = np.repeat([0.05, 20.0, 0.02, 0.1], 3)
+
+    def prop(xx):
+        tr = dynamics.propagate(body(), bennu(), SPIN, *xx, 0.1, 1, method="rkmk4", wrench=u)
+        return (tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1])
+
+    xp = prop(x)
+    z0 = f.measure(x)
+    Ffd = np.empty((12, 12))
+    Hfd = np.empty((12, 12))
+    for i in range(12):
+        d = np.zeros(12)
+        d[i] = eps[i]
+        Ffd[:, i] = (lift(xp, prop(retract(x, d))) - lift(xp, prop(retract(x, -d)))) / (2 * eps[i])
+        zp, zm = f.measure(retract(x, d)), f.measure(retract(x, -d))
+        Hfd[:, i] = (filter.residual(zp, z0, measurement) - filter.residual(zm, z0, measurement)) / (
+            2 * eps[i]
+        )
+
+    def rel(A, B):
+        Ds = np.diag(1 / scale) @ (A - B) @ np.diag(scale)
+        return np.abs(Ds).max() / np.abs(np.diag(1 / scale) @ B @ np.diag(scale)).max()
+
+    # F is RK4 on the variational equation; the differences see the RKMK4 map: O(h^4) apart (~1e-5).
+    assert rel(F, Ffd) < 2e-5
+    assert rel(H, Hfd) < 1e-8
+
+
+def test_matches_ukf_when_linear():
+    small = dict(P0=variances(1e-4, 0.05, 1e-5, 1e-4), Q=variances(1e-5, 0.01, 1e-5, 1e-4))
+    small["R"] = variances(2e-4, 0.05, 2e-5, 2e-4)
+    e = filter_baselines.Ekf(**args(**small))
+    u = filter.Ukf(**args(**small))
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        e.predict(np.zeros(6), 0.1)
+        u.predict(np.zeros(6), 0.1)
+        d = 1 / np.sqrt(np.diag(u.P))
+        assert np.abs(d[:, None] * (e.P - u.P) * d[None, :]).max() < 1e-4
+        z = filter.measure(u.state, "pose", noise=rng.normal(size=12) * np.sqrt(small["R"]))
+        re, ru = e.update(z), u.update(z)
+        assert re.nis == pytest.approx(ru.nis, rel=1e-4)
+        np.testing.assert_allclose(lift(u.state, e.state) * np.sqrt(1 / np.diag(u.P)), 0, atol=1e-4)
+
+
+def test_argument_validation_names_the_argument():
+    with pytest.raises(ValueError, match="P0"):
+        filter_baselines.Ekf(**args(P0=-P0))
+    with pytest.raises(ValueError, match="measurement"):
+        filter_baselines.Ekf(**args(measurement="gps"))
+    with pytest.raises(ValueError, match="substeps"):
+        filter_baselines.Ekf(**args(substeps=0))
+    with pytest.raises(ValueError, match="alpha"):
+        filter_baselines.Ekf(**args(alpha=2.0))
+    with pytest.raises(TypeError, match="x0"):
+        filter_baselines.Ekf(**args(x0=np.zeros(3)))
+    f = filter_baselines.Ekf(**args(gate=30.0))
+    assert f.gate == 30.0
+    with pytest.raises(ValueError, match="dt"):
+        f.predict(np.zeros(6), -1.0)
+    with pytest.raises(ValueError, match="z"):
+        f.update(np.zeros(5))
+    z = filter.measure(x0(), "pose")
+    z[3] += 1e4
+    res = f.update(z)
+    assert res.status == "gated" and res.gated and res.nis > 30
+
+
+def test_small_monte_carlo_nees():
+    # 20 runs of 10 s with truth process noise = Q: run-averaged NEES within a generous band around 12
+    # (the 95 % interval of the average of 20 chi-square(12) values is [9.9, 14.3]).
+    rng = np.random.default_rng(7)
+    runs, steps = 20, 100
+    nees = np.zeros(steps)
+    Lq, Lr, Lp = (np.sqrt(c) for c in (Q, RN, P0))
+    for _ in range(runs):
+        xt = retract(x0(), Lp * rng.normal(size=12))
+        f = filter_baselines.Ekf(**args())
+        for i in range(steps):
+            tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
+            xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
+            assert f.predict(np.zeros(6), 0.1) == "ok"
+            f.update(filter.measure(xt, "pose", noise=Lr * rng.normal(size=12)))
+            nees[i] += f.nees(xt) / runs
+    lo, hi = filter.chi2_interval(12, runs)
+    assert lo < nees.mean() < hi
