@@ -1,0 +1,198 @@
+"""Monte Carlo comparison of the UKF and the Lie-group EKF on the same TSE(3) model (issue 9, item 4).
+
+Bennu-like case: the paper's Table 2 tumbling start (2.8 rad/s at ~2.3 km), Bennu's degree-2 field spinning
+with the body, 10 Hz pose measurements. Truth: tse3gnc.dynamics.propagate (RKMK4, 4 substeps per 0.1 s)
+followed by process noise g exp(eta_g^), V + eta_V with eta ~ N(0, Q), the filters' own noise model, so
+that NEES consistency is meaningful; the initial truth is drawn from N(x_hat0, P0). Both filters see the
+same truth and measurements in every run. Three cases:
+  - gentle: Q [1e-3 rad, 0.1 m, 1e-3 rad/s, 1e-2 m/s] per step, R [0.02 rad, 5 m, 0.01 rad/s, 0.05 m/s],
+    P0 [0.05 rad, 20 m, 0.02 rad/s, 0.1 m/s] (as in the C++ consistency tests);
+  - large: R = P0 = Table 2's sensor sigmas for attitude, position and rate [28.65 deg, 100 m, 11.5 deg/s]
+    with 1 m/s for velocity, Q as gentle. Table 2's 200 m/s and bennu.toml's process noise (10 m/s per
+    0.1 s step) cannot be put in the truth: such a velocity walk takes it into the body or away within
+    seconds (its scenario keeps the truth noise-free).
+  - large_1Hz: as large, with a measurement every 10th step (1 Hz), so errors grow between updates.
+Reported per filter: time-averaged run-averaged NEES (12 dof) with its 95 % interval, the fraction of steps
+whose run-averaged NEES lies inside it, the RMS errors (attitude, position, rate, velocity) over the second
+half of the run, and the Python-side wall time per predict + update.
+
+    PYTHONPATH=python .venv/bin/python scripts/compare_filters.py [--runs 100] [--duration 60]
+
+writes docs/filter_comparison.md (table) and docs/filter_comparison.png (NEES and errors against time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
+
+MU = 5.2
+SPIN = 2 * np.pi / (4.296 * 3600)
+DT = 0.1
+# The UKF's default spread alpha = 1e-3 puts its sigma points at alpha sqrt(12) ~ 3.5e-3 sigma: a
+# central-difference linearization, which the EKF's analytic Jacobians reproduce. alpha = 1 spreads them to
+# sqrt(12) sigma and sees the nonlinearity at that scale.
+FILTERS = {
+    "UKF (alpha 1e-3)": lambda *a: filter.Ukf(*a, alpha=1e-3),
+    "UKF (alpha 1)": lambda *a: filter.Ukf(*a, alpha=1.0),
+    "EKF": filter_baselines.Ekf,
+}
+
+
+def variances(s_th: float, s_r: float, s_w: float, s_v: float) -> np.ndarray:
+    return np.repeat(np.array([s_th, s_r, s_w, s_v]) ** 2, 3)
+
+
+CASES = {
+    "gentle": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(0.02, 5.0, 0.01, 0.05),
+        P0=variances(0.05, 20.0, 0.02, 0.1),
+    ),
+    "large": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+    ),
+    "large_1Hz": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        every=10,
+    ),
+}
+
+
+def x0() -> tuple[np.ndarray, ...]:
+    R = Rotation.from_rotvec(np.radians([-30.0, -25.0, 18.0])).as_matrix()
+    r = np.array([1600.0, -1300.0, -1000.0])
+    v = R.T @ (np.sqrt(MU / np.linalg.norm(r)) * np.array([0.3, 1.0, 0.1]))
+    return (R, r, np.radians([115.0, 60.0, 96.0]), v)
+
+
+def retract(x: tuple[np.ndarray, ...], xi: np.ndarray) -> tuple[np.ndarray, ...]:
+    R, r, w, v = x
+    T = lie.se3_exp(xi[:6])
+    return (R @ T[:3, :3], r + R @ T[:3, 3], w + xi[6:9], v + xi[9:])
+
+
+def lift(xh: tuple[np.ndarray, ...], x: tuple[np.ndarray, ...]) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = xh[0].T @ x[0], xh[0].T @ (x[1] - xh[1])
+    return np.concatenate([lie.se3_log(T), x[2] - xh[2], x[3] - xh[3]])
+
+
+def run_case(
+    case: dict[str, np.ndarray], runs: int, steps: int, seed: int
+) -> dict[str, dict[str, np.ndarray]]:
+    body = dynamics.RigidBody(60.0, np.array([4.97, 6.16, 8.37]))
+    field = gravity.Degree2(MU, -0.0279809, 0.0051688, 282.5)
+    Lq, Lr, Lp = (np.sqrt(np.asarray(case[k])) for k in ("Q", "R", "P0"))
+    every = int(case.get("every", 1))  # type: ignore[call-overload]
+    rng = np.random.default_rng(seed)
+    out = {
+        n: dict(nees=np.zeros((runs, steps)), err=np.zeros((runs, steps, 4)), cost=[], bad=0) for n in FILTERS
+    }
+    for k in range(runs):
+        xt = retract(x0(), Lp * rng.normal(size=12))
+        fs = {n: cls(body, field, SPIN, case["Q"], case["R"], x0(), case["P0"]) for n, cls in FILTERS.items()}
+        for i in range(steps):
+            tr = dynamics.propagate(body, field, SPIN, *xt, DT, 1, method="rkmk4", substeps=4, t0=i * DT)
+            xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
+            z = filter.measure(xt, "pose", noise=Lr * rng.normal(size=12))
+            for n, f in fs.items():
+                t0 = time.perf_counter()
+                s1 = f.predict(np.zeros(6), DT)
+                s2 = f.update(z).status if (i + 1) % every == 0 else "ok"
+                out[n]["cost"].append(time.perf_counter() - t0)
+                out[n]["bad"] += (s1 != "ok") + (s2 != "ok")
+                out[n]["nees"][k, i] = f.nees(xt)
+                e = lift(f.state, xt)
+                out[n]["err"][k, i] = [np.linalg.norm(e[a : a + 3]) for a in (0, 3, 6, 9)]
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=100)
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--out", type=Path, default=Path("docs"))
+    a = ap.parse_args()
+    steps = int(round(a.duration / DT))
+    lo, hi = filter.chi2_interval(12, a.runs)
+    t = DT * np.arange(1, steps + 1)
+    results = {}
+    for name, case in CASES.items():
+        t0 = time.perf_counter()
+        results[name] = run_case(case, a.runs, steps, a.seed)
+        print(f"{name}: {time.perf_counter() - t0:.1f} s")
+
+    rows = [
+        "| case | filter | time-avg NEES | steps inside 95 % | RMS att. (deg) | RMS pos. (m)"
+        " | RMS rate (deg/s) | RMS vel. (m/s) | Python us/step (pred.+upd.) | non-ok |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    half = steps // 2
+    for name, res in results.items():
+        for n, r in res.items():
+            avg = r["nees"].mean(axis=0)
+            inside = np.mean((avg >= lo) & (avg <= hi))
+            rms = np.sqrt((r["err"][:, half:] ** 2).mean(axis=(0, 1)))
+            rms[[0, 2]] = np.degrees(rms[[0, 2]])
+            us = 1e6 * np.median(r["cost"])
+            rows.append(
+                f"| {name} | {n} | {avg.mean():.2f} | {100 * inside:.0f} % | {rms[0]:.3g} | {rms[1]:.3g} | "
+                f"{rms[2]:.3g} | {rms[3]:.3g} | {us:.0f} | {r['bad']} |"
+            )
+    table = "\n".join(rows)
+    print(table)
+    a.out.mkdir(parents=True, exist_ok=True)
+    (a.out / "filter_comparison.md").write_text(
+        "# UKF vs Lie-group EKF on the TSE(3) model\n\n"
+        f"`scripts/compare_filters.py --runs {a.runs} --duration {a.duration:g}` (seed {a.seed}): Bennu"
+        " degree-2, Table 2 tumbling start, 10 Hz steps, pose measurements at 10 Hz (1 Hz: large_1Hz),"
+        " truth process noise = Q. NEES 12 dof,"
+        f" run-averaged; 95 % interval for the average of {a.runs} runs [{lo:.2f}, {hi:.2f}]. RMS errors over"
+        " the second half of the run. Cost: median Python wall time per step (predict, plus update when"
+        " there is a measurement; binding overhead included; C++ cost: cpp/bench/bench_ekf.cpp).\n\n"
+        + table
+        + "\n\nWith alpha = 1e-3 the UKF's sigma points sit at alpha sqrt(12) ~ 3.5e-3 sigma: it is then a"
+        " central-difference linearization of the same model, which the EKF's analytic Jacobians reproduce"
+        " (tests/cpp/test_ekf.cpp: covariances equal to ~5e-5). With full-state pose measurements on the group"
+        " the problem is close to linear in these error coordinates, so the spread matters little here.\n"
+    )
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(len(CASES), 3, figsize=(14, 3.6 * len(CASES)), squeeze=False)
+    for row, (name, res) in enumerate(results.items()):
+        for n, r in res.items():
+            ax[row, 0].semilogy(t, r["nees"].mean(axis=0), label=n)
+            ax[row, 1].semilogy(t, np.degrees(np.sqrt((r["err"][:, :, 0] ** 2).mean(axis=0))), label=n)
+            ax[row, 2].semilogy(t, np.sqrt((r["err"][:, :, 1] ** 2).mean(axis=0)), label=n)
+        ax[row, 0].axhspan(lo, hi, color="0.85", label="95 % interval")
+        ax[row, 0].set_ylabel(f"{name}: run-averaged NEES")
+        ax[row, 1].set_ylabel("RMS attitude error (deg)")
+        ax[row, 2].set_ylabel("RMS position error (m)")
+        for c in range(3):
+            ax[row, c].set_xlabel("t (s)")
+            ax[row, c].legend()
+            ax[row, c].grid(True, which="both", alpha=0.3)
+    fig.suptitle(f"UKF vs EKF on TSE(3), Bennu tumble, {a.runs} runs, truth noise = Q")
+    fig.tight_layout()
+    fig.savefig(a.out / "filter_comparison.png", dpi=100)
+    print(f"wrote {a.out / 'filter_comparison.md'} and {a.out / 'filter_comparison.png'}")
+
+
+if __name__ == "__main__":
+    main()
