@@ -166,7 +166,7 @@ def main() -> None:
         + "\n\nWith alpha = 1e-3 the UKF's sigma points sit at alpha sqrt(12) ~ 3.5e-3 sigma: it is then a"
         " central-difference linearization of the same model, which the EKF's analytic Jacobians reproduce"
         " (tests/cpp/test_ekf.cpp: covariances equal to ~5e-5). With full-state pose measurements on the"
-        " group the problem is close to linear in these error coordinates, so the spread matters little here.\n"
+        " group the problem is close to linear in these error coordinates, so the spread matters little.\n"
     )
 
     import matplotlib
