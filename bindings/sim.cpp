@@ -16,6 +16,7 @@
 #include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/dynamics/gravity/polyhedron.hpp"
 #include "tse3gnc/dynamics/gravity/sh_file.hpp"
+#include "tse3gnc/filter/ekf.hpp"
 #include "tse3gnc/sim/closed_loop.hpp"
 
 namespace tse3gnc {
@@ -24,7 +25,8 @@ namespace {
 namespace py = pybind11;
 using py_detail::Array;
 using Field = gravity::Model<double>;
-using Loop = sim::ClosedLoop<Field>;
+using Loop = sim::ClosedLoop<Field>;                  // UKF navigation (the paper's)
+using LoopEkf = sim::ClosedLoop<Field, filter::Ekf>;  // Lie-group EKF baseline
 using Config = sim::ClosedLoopConfig<Field>;
 
 std::string key_name(const char* k) { return std::string("config['") + k + "']"; }
@@ -273,7 +275,8 @@ Array rows(const std::vector<double>& v, int n, std::vector<py::ssize_t> trailin
   return out;
 }
 
-py::dict results(const Loop& loop) {
+template <class L>
+py::dict results(const L& loop) {
   const auto& r = loop.record();
   const int n = loop.samples();
   py::dict out;
@@ -287,7 +290,7 @@ py::dict results(const Loop& loop) {
     Array om({static_cast<py::ssize_t>(n), py::ssize_t(3)});
     Array vel({static_cast<py::ssize_t>(n), py::ssize_t(3)});
     for (int i = 0; i < n; ++i) {
-      const double* p = &(*src)[static_cast<size_t>(i) * Loop::kStateWidth];
+      const double* p = &(*src)[static_cast<size_t>(i) * L::kStateWidth];
       Mat3<double> M;
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) {
@@ -314,7 +317,7 @@ py::dict results(const Loop& loop) {
   Array refr({static_cast<py::ssize_t>(n), py::ssize_t(3)});
   Array refv({static_cast<py::ssize_t>(n), py::ssize_t(3)});
   for (int i = 0; i < n; ++i) {
-    const double* p = &r.ref[static_cast<size_t>(i) * Loop::kRefWidth];
+    const double* p = &r.ref[static_cast<size_t>(i) * L::kRefWidth];
     Mat3<double> M;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
@@ -349,33 +352,26 @@ py::dict results(const Loop& loop) {
   return out;
 }
 
-}  // namespace
-
-void bind_sim(py::module_ m) {
-  py::class_<Loop>(m, "ClosedLoop", R"doc(
-The closed loop of DESIGN section 8, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
-sensors, the UKF on TSE(3), guidance and the tracking controller at the filter rate.
-
-ClosedLoop(config: dict) takes the flat SI dictionary of tse3gnc.run.sim_config. advance(n) runs up to n
-filter steps without the GIL and returns how many ran; results() returns the recorded arrays.
-)doc")
-      .def(py::init([](const py::dict& d) { return std::make_unique<Loop>(make_config(d)); }), py::arg("config"))
-      .def_property_readonly("steps_total", &Loop::steps_total)
-      .def_property_readonly("steps_done", &Loop::steps_done)
-      .def_property_readonly("done", &Loop::done)
-      .def_property_readonly("collided", &Loop::collided)
-      .def_property_readonly("termination", [](const Loop& l) { return std::string(sim::to_string(l.termination())); })
-      .def_property_readonly("wall_s", &Loop::wall_seconds)
+template <class L>
+void bind_loop(py::module_ m, const char* name, const char* doc) {
+  py::class_<L>(m, name, doc)
+      .def(py::init([](const py::dict& d) { return std::make_unique<L>(make_config(d)); }), py::arg("config"))
+      .def_property_readonly("steps_total", &L::steps_total)
+      .def_property_readonly("steps_done", &L::steps_done)
+      .def_property_readonly("done", &L::done)
+      .def_property_readonly("collided", &L::collided)
+      .def_property_readonly("termination", [](const L& l) { return std::string(sim::to_string(l.termination())); })
+      .def_property_readonly("wall_s", &L::wall_seconds)
       .def(
           "advance",
-          [](Loop& l, int n) {
+          [](L& l, int n) {
             if (n < 0) throw py::value_error("argument 'n' must be >= 0");
             py::gil_scoped_release nogil;
             return l.advance(n);
           },
           py::arg("n"))
-      .def("results", &results)
-      .def("reference_orbit", [](const Loop& l) {
+      .def("results", &results<L>)
+      .def("reference_orbit", [](const L& l) {
         const auto* o = std::get_if<guidance::Orbit<double>>(&l.config().guidance);
         if (!o) throw py::value_error("reference_orbit: this run's guidance is not an orbit");
         const int n = 721;
@@ -386,6 +382,22 @@ filter steps without the GIL and returns how many ran; results() returns the rec
         }
         return out;
       });
+}
+
+}  // namespace
+
+void bind_sim(py::module_ m) {
+  bind_loop<Loop>(m, "ClosedLoop", R"doc(
+The closed loop of DESIGN section 8, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
+sensors, the UKF on TSE(3), guidance and the tracking controller at the filter rate.
+
+ClosedLoop(config: dict) takes the flat SI dictionary of tse3gnc.run.sim_config. advance(n) runs up to n
+filter steps without the GIL and returns how many ran; results() returns the recorded arrays.
+)doc");
+  bind_loop<LoopEkf>(m, "ClosedLoopEkf", R"doc(
+The same closed loop with the Lie-group EKF (filter/ekf.hpp, analytic Jacobians) in place of the UKF: the
+baseline of issue 9. Same configuration, methods and results as ClosedLoop.
+)doc");
 }
 
 }  // namespace tse3gnc

@@ -36,7 +36,7 @@ def _fmt(value: Any, fmt: str) -> str:
 
 def summary_table(summaries: list[dict[str, Any]]) -> str:
     """A Markdown table, one column per run."""
-    heads = [f"{s['scenario']} ({s['nav']}, seed {s['seed']})" for s in summaries]
+    heads = [f"{s['scenario']} ({s['nav']}, {s.get('filter', 'ukf')}, seed {s['seed']})" for s in summaries]
     lines = ["| | " + " | ".join(heads) + " |", "|---" * (len(heads) + 1) + "|"]
     for key, label, fmt in _ROWS:
         lines.append(f"| {label} | " + " | ".join(_fmt(s.get(key), fmt) for s in summaries) + " |")
@@ -54,7 +54,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .scenario import Scenario
 
     scenario = Scenario.load(args.scenario)
-    result = run(scenario, seed=args.seed, nav=args.nav, progress=not args.quiet)
+    result = run(scenario, seed=args.seed, nav=args.nav, progress=not args.quiet, filter=args.filter)
     out = Path(args.out or f"results/{scenario.name}_{result.summary['nav']}")
     result.save(out, figures=not args.no_figures)
     print(summary_table([result.summary]))
@@ -117,6 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--out", help="output folder (default results/<scenario>_<nav>)")
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--nav", choices=("ukf", "truth"), default=None)
+    r.add_argument("--filter", choices=("ukf", "ekf"), default=None, help="navigation filter (default: scenario's)")
     r.add_argument("--no-figures", action="store_true")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(fn=_cmd_run)

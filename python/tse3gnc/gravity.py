@@ -31,7 +31,14 @@ from ._core.dynamics import (
     rigid_body_wrench,
 )
 
+# Higher-fidelity fields (issue 9), implemented in gravity_hifi, served from here too.
+from .gravity_hifi import Polyhedron, SphericalHarmonics, SrpCannonball, SrpPlates  # noqa: E402
+
 __all__ = [
+    "Polyhedron",
+    "SphericalHarmonics",
+    "SrpCannonball",
+    "SrpPlates",
     "Degree2",
     "ExactEllipsoid",
     "PointMass",

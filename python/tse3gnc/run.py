@@ -71,7 +71,9 @@ def _gravity(cfg: dict[str, Any], source: str = "<dict>") -> dict[str, Any]:
     return out
 
 
-def sim_config(scenario: Scenario, seed: int = 0, nav: str | None = None) -> dict[str, Any]:
+def sim_config(
+    scenario: Scenario, seed: int = 0, nav: str | None = None, filter: str | None = None
+) -> dict[str, Any]:
     """The flat SI dictionary the C++ closed loop takes (see bindings/sim.cpp)."""
     cfg = scenario.config
     R0 = _attitude(cfg["initial"])
@@ -99,6 +101,7 @@ def sim_config(scenario: Scenario, seed: int = 0, nav: str | None = None) -> dic
         "omega0": np.asarray(cfg["initial"]["omega_rps"], dtype=float),
         "v0": R0.T @ v0_N,  # the table's v0 is inertial; the state keeps v in S
         "nav": nav or flt["nav"],
+        "filter": filter or flt["type"],
         "alpha": float(flt["alpha"]),
         "method": flt["method"],
         "substeps": int(flt["substeps"]),
@@ -169,11 +172,14 @@ def run(
     seed: int = 0,
     nav: str | None = None,
     progress: bool = False,
+    filter: str | None = None,
 ) -> Result:
     """Run a scenario end to end and return its Result (dataset, summary, raw arrays).
 
     nav: "ukf" (the filter estimates the state the controller uses) or "truth" (the controller sees the
     true state, to separate control from estimation); None takes the scenario's [filter] nav.
+    filter: "ukf" (the paper's UKF on TSE(3)) or "ekf" (the Lie-group EKF baseline); None takes the
+    scenario's [filter] type.
     """
     if isinstance(scenario, str):
         scenario = Scenario.load(scenario)
@@ -181,8 +187,10 @@ def run(
         raise ValueError(f"argument 'nav' must be 'ukf' or 'truth', got {nav!r}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"argument 'seed' must be a non-negative integer, got {seed!r}")
-    cfg = sim_config(scenario, seed=int(seed), nav=nav)
-    loop = _core.sim.ClosedLoop(cfg)
+    if filter is not None and filter not in ("ukf", "ekf"):
+        raise ValueError(f"argument 'filter' must be 'ukf' or 'ekf', got {filter!r}")
+    cfg = sim_config(scenario, seed=int(seed), nav=nav, filter=filter)
+    loop = (_core.sim.ClosedLoopEkf if cfg["filter"] == "ekf" else _core.sim.ClosedLoop)(cfg)
     total = loop.steps_total
     if progress and total > 0:
         from tqdm import tqdm
@@ -198,4 +206,5 @@ def run(
     if cfg["guidance_mode"] == "orbit":
         data["orbit_N"] = np.asarray(loop.reference_orbit())
     summary = summarize(data, scenario.name, int(seed), cfg["nav"])
+    summary["filter"] = cfg["filter"]
     return Result(data=data, summary=summary, scenario=scenario)

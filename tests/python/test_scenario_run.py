@@ -174,3 +174,15 @@ def test_binding_config_errors_name_the_key():
     cfg["P0_sigma"] = np.ones(11)
     with pytest.raises(ValueError, match=r"config\['P0_sigma'\]"):
         tse3gnc._core.sim.ClosedLoop(cfg)
+
+
+def test_ekf_baseline_runs_the_same_loop_consistently():
+    s = short("bennu_clear", 40.0)
+    u, e = run(s, seed=5), run(s, seed=5, filter="ekf")
+    assert e.summary["filter"] == "ekf" and u.summary["filter"] == "ukf"
+    # Same truth start, same sensors: both filters consistent, estimates close to each other.
+    np.testing.assert_array_equal(u.data["meas"][0], e.data["meas"][0])
+    assert 10.0 < e.summary["mean_nis"] < 14.0
+    assert e.summary["frac_inside_3sigma"] > 0.97
+    with pytest.raises(ValueError, match="'filter'"):
+        run(s, filter="pf")
