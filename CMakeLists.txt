@@ -32,8 +32,11 @@ endif()
 add_library(tse3gnc_warnings INTERFACE)
 target_compile_options(tse3gnc_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
 if(TSE3GNC_SANITIZE)
+  # GCC 12 reports false maybe-uninitialized warnings under the sanitizers with Eigen's debug aliasing check
+  # (check_for_aliasing(dst, src) sees the not-yet-constructed dst of `const Mat3 Rt = R.transpose()`).
   target_compile_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-                                                    -fno-omit-frame-pointer)
+                                                    -fno-omit-frame-pointer
+                                                    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -76,8 +79,9 @@ if(TSE3GNC_BUILD_BENCH)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench)
     target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
-    # GCC 12 reports a false maybe-uninitialized inside its own AVX-512 intrinsics under -march=native.
-    target_compile_options(${name} PRIVATE -O3 -march=native -Wno-maybe-uninitialized)
+    # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics (Eigen's
+    # packet code) under -march=native.
+    target_compile_options(${name} PRIVATE -O3 -march=native -Wno-maybe-uninitialized -Wno-uninitialized)
   endforeach()
 endif()
 
@@ -91,7 +95,7 @@ if(TSE3GNC_BUILD_PYTHON OR SKBUILD)
   target_link_libraries(_core PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
   target_compile_options(_core PRIVATE -O3)
   if(TSE3GNC_NATIVE)
-    target_compile_options(_core PRIVATE -march=native -Wno-maybe-uninitialized)  # see the benchmarks above
+    target_compile_options(_core PRIVATE -march=native -Wno-maybe-uninitialized -Wno-uninitialized)  # as above
   endif()
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION tse3gnc)

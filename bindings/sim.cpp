@@ -262,6 +262,24 @@ Config make_config(const py::dict& d) {
   const std::string sat = get_str(d, "saturation", "norm");
   if (sat != "norm" && sat != "per_axis") throw py::value_error("config['saturation']: expected 'norm' or 'per_axis'");
   c.control.saturation = sat == "norm" ? control::Saturation::by_norm : control::Saturation::per_axis;
+  const std::string srp_model = get_str(d, "srp_model", "none");
+  try {
+    if (srp_model == "cannonball") {
+      c.srp = srp::Cannonball<double>(get_positive(d, "srp_area"), get_float(d, "srp_cr"));
+    } else if (srp_model == "box") {
+      const auto L = get_vec<3>(d, "srp_size");
+      c.srp = srp::box_plates<double>(L(0), L(1), L(2), get_float(d, "srp_specular"), get_float(d, "srp_diffuse"));
+    } else if (srp_model != "none") {
+      throw py::value_error("config['srp_model']: expected 'none', 'cannonball' or 'box'");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("config['srp_*']: ") + e.what());
+  }
+  if (srp_model != "none") {
+    c.sun_direction_N = get_vec<3>(d, "sun_direction");
+    if (!(c.sun_direction_N.norm() > 0)) throw py::value_error("config['sun_direction']: expected a non-zero vector");
+    c.sun_distance = get_positive(d, "sun_distance");
+  }
   return c;
 }
 

@@ -143,6 +143,18 @@ def sim_config(
         "max_torque": float(ctl["max_torque_Nm"]) if ctl["max_torque_Nm"] is not None else math.inf,
         "saturation": ctl["saturation"],
     }
+    srp = cfg["srp"]
+    if srp["model"] != "none":
+        out.update(
+            srp_model=srp["model"],
+            srp_area=float(srp["area_m2"]),
+            srp_cr=float(srp["cr"]),
+            srp_size=np.asarray(srp["size_m"] if srp["size_m"] is not None else np.ones(3), dtype=float),
+            srp_specular=float(srp["specular"]),
+            srp_diffuse=float(srp["diffuse"]),
+            sun_direction=np.asarray(srp["sun_direction"], dtype=float),
+            sun_distance=float(srp["distance_au"]) * 1.495978707e11,
+        )
     return out
 
 

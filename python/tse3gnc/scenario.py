@@ -206,7 +206,18 @@ _SCHEMA: dict[str, list[_Key]] = {
     ],
 }
 
-_OPTIONAL_TABLES = {"faults", "dispersions"}
+_SCHEMA["srp"] = [
+    _Key("model", "str", required=False, default="none", choices=("none", "cannonball", "box")),
+    _Key("area_m2", "float", required=False, default=1.0, check=_pos, expect="> 0 (m^2)"),
+    _Key("cr", "float", required=False, default=1.3, check=lambda x: 0 <= x <= 2, expect="in [0, 2]"),
+    _Key("size_m", "vec", (3,), required=False, default=None, check=_pos, expect="box sides lx, ly, lz > 0 (m)"),
+    _Key("specular", "float", required=False, default=0.1, check=lambda x: 0 <= x <= 1, expect="in [0, 1]"),
+    _Key("diffuse", "float", required=False, default=0.2, check=lambda x: 0 <= x <= 1, expect="in [0, 1]"),
+    _Key("sun_direction", "vec", (3,), required=False, default=None, expect="unit vector toward the sun in N"),
+    _Key("distance_au", "float", required=False, default=1.0, check=_pos, expect="> 0 (AU)"),
+]
+
+_OPTIONAL_TABLES = {"faults", "dispersions", "srp"}
 
 
 def _fmt_expected(key: _Key) -> str:
@@ -393,6 +404,14 @@ def _validate(cfg: dict[str, Any]) -> None:
     gp = flt["gate_probability"]
     if gp is not None and not (0 < gp < 1):
         raise ScenarioError(f"[filter] gate_probability: expected a number in (0, 1), got {gp}")
+    srp = cfg["srp"]
+    if srp["model"] != "none":
+        if srp["sun_direction"] is None or not np.linalg.norm(srp["sun_direction"]) > 0:
+            raise ScenarioError("[srp] sun_direction: missing; expected a non-zero vector toward the sun in N")
+        if srp["model"] == "box" and srp["size_m"] is None:
+            raise ScenarioError("[srp] size_m: missing; the box model needs its sides lx, ly, lz")
+        if srp["specular"] + srp["diffuse"] > 1:
+            raise ScenarioError("[srp] specular, diffuse: expected specular + diffuse <= 1")
     if cfg["sensors"]["bias"] is None:
         cfg["sensors"]["bias"] = np.zeros(12)
 

@@ -34,7 +34,10 @@ def random_twists(n, gen, max_angle=math.pi - 1e-3):
 
 def test_so3_exp_matches_scipy():
     rv = random_rotvecs(500, rng(), max_angle=20.0)  # large vectors too
-    assert np.allclose(lie.so3_exp(rv), Rotation.from_rotvec(rv).as_matrix(), rtol=0, atol=2e-15)
+    # A rotation vector of angle t is itself known only to t * eps: two correct implementations (ours built
+    # with or without FMA, scipy's) may differ by a few t * eps in the matrix entries.
+    tol = 4 * np.finfo(float).eps * np.maximum(1.0, np.linalg.norm(rv, axis=1))[:, None, None]
+    assert np.all(np.abs(lie.so3_exp(rv) - Rotation.from_rotvec(rv).as_matrix()) <= tol)
 
 
 def test_so3_log_matches_scipy():

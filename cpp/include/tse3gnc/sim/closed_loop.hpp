@@ -25,6 +25,7 @@
 
 #include "tse3gnc/control/tracking.hpp"
 #include "tse3gnc/dynamics/propagate.hpp"
+#include "tse3gnc/dynamics/srp.hpp"
 #include "tse3gnc/dynamics/wrench.hpp"
 #include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
@@ -85,6 +86,12 @@ struct ClosedLoopConfig {
   Guidance guidance = guidance::Hover<double>{};
   control::TrackingGains<double> gains{};
   control::TrackingOptions<double> control{};
+
+  /// Solar radiation pressure on the truth (issue 9): none, a cannonball or flat plates, with the sun fixed
+  /// in N. It is a disturbance: the filter and the controller do not model it.
+  std::variant<std::monostate, srp::Cannonball<double>, srp::Plates<double>> srp{};
+  Vec3<double> sun_direction_N = Vec3<double>::UnitX();
+  double sun_distance = srp::kAU;
 
   /// The body's surface (semi-axes in B) for the collision check; zeros: no surface check.
   Vec3<double> surface_semi_axes = Vec3<double>::Zero();
@@ -313,8 +320,13 @@ class ClosedLoop {
   bool propagate_truth() noexcept {
     const double t0 = k_ * cfg_.filter_dt;
     for (int j = 0; j < n_truth_; ++j) {
+      Vec6<double> u = u_;
+      if (cfg_.srp.index() == 1)
+        u += std::get<1>(cfg_.srp).wrench(x_.R, cfg_.sun_direction_N, cfg_.sun_distance);
+      else if (cfg_.srp.index() == 2)
+        u += std::get<2>(cfg_.srp).wrench(x_.R, cfg_.sun_direction_N, cfg_.sun_distance);
       const Status s = dynamics::lgvi_step<double>(cfg_.truth_body, truth_field_, cfg_.spin_rate,
-                                                   t0 + j * cfg_.truth_dt, u_, cfg_.truth_dt, x_);
+                                                   t0 + j * cfg_.truth_dt, u, cfg_.truth_dt, x_);
       if (s == Status::inside_body) collided_ = true;
       if (s != Status::ok) return false;
       if (cfg_.surface_semi_axes.minCoeff() > 0) {
