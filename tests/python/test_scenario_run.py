@@ -186,3 +186,14 @@ def test_ekf_baseline_runs_the_same_loop_consistently():
     assert e.summary["frac_inside_3sigma"] > 0.97
     with pytest.raises(ValueError, match="'filter'"):
         run(s, filter="pf")
+
+
+def test_srp_disturbs_the_truth_and_bad_srp_is_named():
+    base = Scenario.load("bennu_realistic").with_overrides(top={"duration_s": 20.0})
+    off = base.with_overrides(srp={"model": "none"})
+    a, b = run(base, seed=0, nav="truth"), run(off, seed=0, nav="truth")
+    d = np.abs(a.data["true_r"] - b.data["true_r"]).max()
+    # ~1e-7 m/s^2 of SRP over 20 s moves the truth by ~1e-5 m: measurable, small, not zero.
+    assert 1e-8 < d < 1e-2
+    with pytest.raises(ScenarioError, match=r"\[srp\] sun_direction"):
+        base.with_overrides(srp={"sun_direction": [0.0, 0.0, 0.0]})
