@@ -186,6 +186,9 @@ Config make_config(const py::dict& d) {
   if (!(alpha > 0)) throw py::value_error("config['alpha']: expected a number > 0");
   c.ukf.alpha_state = c.ukf.alpha_noise = c.ukf.alpha_measurement = alpha;
   c.gate_probability = get_float_or(d, "gate_probability", 0.0);
+  c.reject_stale = get_bool_or(d, "reject_stale", true);
+  c.gate_recovery_after = d.contains("gate_recovery_after") ? d["gate_recovery_after"].cast<int>() : 20;
+  if (c.gate_recovery_after < 0) throw py::value_error("config['gate_recovery_after']: expected an integer >= 0");
   if (!(c.gate_probability >= 0 && c.gate_probability < 1))
     throw py::value_error("config['gate_probability']: expected 0 (off) or a number in (0, 1)");
   auto& f = c.faults;
@@ -367,6 +370,8 @@ py::dict results(const L& loop) {
   out["wall_s"] = loop.wall_seconds();
   out["termination"] = std::string(sim::to_string(loop.termination()));
   out["collided"] = loop.collided();
+  out["stale_rejected"] = loop.stale_rejected();
+  out["gate_recoveries"] = loop.gate_recoveries();
   return out;
 }
 

@@ -130,6 +130,8 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
         "termination": str(data.get("termination", "completed")),
         "collided": bool(data.get("collided", False)),
         "t_collision_s": _first_time(t, data.get("surface_level"), 1.0),
+        "stale_rejected": int(data.get("stale_rejected", 0)),
+        "gate_recoveries": int(data.get("gate_recoveries", 0)),
         "min_surface_level": _none_if_nan(float(np.min(data["surface_level"]))) if "surface_level" in data else None,
         **_fault_flags(data),
     }

@@ -106,6 +106,8 @@ def sim_config(
         "method": flt["method"],
         "substeps": int(flt["substeps"]),
         "gate_probability": float(flt["gate_probability"] or 0.0),
+        "reject_stale": bool(flt["reject_stale"]),
+        "gate_recovery_after": int(flt["gate_recovery_after"]),
         "P0_sigma": _sigmas(flt, "sigma0_"),
         "Q_sigma": _sigmas(pn),
         "truth_process_noise": bool(pn["truth"]),
@@ -176,6 +178,8 @@ def _postprocess(raw: dict[str, Any], cfg: dict[str, Any]) -> dict[str, np.ndarr
     data["wall_s"] = np.asarray(float(raw["wall_s"]))
     data["termination"] = np.asarray(str(raw["termination"]))
     data["collided"] = np.asarray(bool(raw["collided"]))
+    data["stale_rejected"] = np.asarray(int(raw["stale_rejected"]))
+    data["gate_recoveries"] = np.asarray(int(raw["gate_recoveries"]))
     return data
 
 

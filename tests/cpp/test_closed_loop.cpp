@@ -179,3 +179,32 @@ TEST(ClosedLoop, BadConfigEndsAtOnce) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ClosedLoop, StuckSensorIsRejectedAndGateLockOutRecovers) {
+  auto c = bennu(200.0);
+  c.faults.stuck_start = 100.0;
+  c.faults.stuck_duration = 20.0;
+  c.gate_probability = 0.9999;
+  Loop healthy(c);  // stale outputs are detected and not used
+  healthy.advance(healthy.steps_total());
+  EXPECT_EQ(healthy.stale_rejected(), 200);
+  c.reject_stale = false;  // the stuck sensor is believed; the gate then locks the estimate out
+  Loop locked(c);
+  locked.advance(locked.steps_total());
+  EXPECT_GE(locked.gate_recoveries(), 1);
+  for (const Loop* l : {&healthy, &locked}) {
+    const auto& r = l->record();
+    double inside = 0, tot = 0;
+    for (int i = l->samples() - 500; i < l->samples(); ++i)  // the last 50 s, well after the fault
+      for (int k = 0; k < 12; ++k) {
+        inside += std::abs(r.err[12 * i + k]) <= 3 * r.sigma[12 * i + k];
+        ++tot;
+      }
+    EXPECT_GT(inside / tot, 0.97);
+    EXPECT_LT(pos_err(*l, l->samples() - 1), 500.0);
+  }
+}
+
+}  // namespace

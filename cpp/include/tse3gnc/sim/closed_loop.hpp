@@ -81,6 +81,11 @@ struct ClosedLoopConfig {
   int substeps = 1;
   filter::UkfOptions<double> ukf{};
   double gate_probability = 0.0;  ///< chi-square gate at this probability (0: off)
+  /// Sensor-health checks (issue 8): a measurement bit-identical to the previous output is a stale
+  /// (stuck) sensor and is not used; after this many consecutive gated updates the estimate is taken as
+  /// lost and the filter is re-initialised from the measurement (0: never).
+  bool reject_stale = true;
+  int gate_recovery_after = 20;
   SensorFaults faults{};
 
   Guidance guidance = guidance::Hover<double>{};
@@ -188,6 +193,8 @@ class ClosedLoop {
   const Filter& filter() const noexcept { return ukf_; }
   /// True once the truth has touched the surface or left the field's domain (flagged or stopped).
   bool collided() const noexcept { return collided_; }
+  int stale_rejected() const noexcept { return stale_rejected_; }  ///< stale measurements not used
+  int gate_recoveries() const noexcept { return recoveries_; }     ///< re-initialisations after lock-out
 
   /// Run up to n filter steps (the first call also records t = 0); returns how many were run.
   int advance(int n) noexcept {
@@ -235,6 +242,23 @@ class ClosedLoop {
     return m;
   }
 
+  /// The state a measurement observes (both models measure the full state), its bias removed.
+  State<double> state_from_measurement(const Vec12<double>& z) const noexcept {
+    const Vec12<double> y = filter::compose<double>(cfg_.measurement, z, Vec12<double>(-cfg_.bias));
+    State<double> x;
+    if (cfg_.measurement == filter::Measurement::pose) {
+      x.R = so3::exp<double>(Vec3<double>(y.head<3>()));
+      x.r = y.segment<3>(3);
+    } else {
+      const se3::Pose<double> g = se3::exp<double>(Vec6<double>(y.head<6>()));
+      x.R = g.R;
+      x.r = g.t;
+    }
+    x.omega = y.segment<3>(6);
+    x.v = y.segment<3>(9);
+    return x;
+  }
+
   static bool in_window(double t, double start, double duration) noexcept {
     return start >= 0 && t >= start && t < start + duration;
   }
@@ -262,7 +286,16 @@ class ClosedLoop {
     const double t = k_ * cfg_.filter_dt;
     const size_t i = static_cast<size_t>(recorded_);
     Vec12<double> z;
-    const bool have = sense(t, z);
+    bool have = sense(t, z);
+    const bool stale = have && has_output_ && z == prev_output_;
+    if (have) {
+      prev_output_ = z;
+      has_output_ = true;
+    }
+    if (stale && cfg_.reject_stale) {
+      have = false;
+      ++stale_rejected_;
+    }
     Status st = Status::ok;
     double nis = std::nan("");
     if (!first) st = ukf_.predict(u_, cfg_.filter_dt);
@@ -270,6 +303,14 @@ class ClosedLoop {
       const auto res = ukf_.update(z);
       nis = res.nis;
       if (st == Status::ok || res.status != Status::ok) st = res.status;
+      consecutive_gated_ = res.status == Status::gated ? consecutive_gated_ + 1 : 0;
+      if (cfg_.gate_recovery_after > 0 && consecutive_gated_ >= cfg_.gate_recovery_after) {
+        // Gate lock-out: every live measurement disagrees with a lost estimate. The measurement observes the
+        // full state, so re-initialise from it (bias removed) with the sensor covariance, and re-acquire.
+        ukf_.reset(state_from_measurement(z), diag_sq(cfg_.R_sigma), ukf_.time());
+        consecutive_gated_ = 0;
+        ++recoveries_;
+      }
     }
     const State<double>& xh = ukf_.state();
     const State<double>& xn = cfg_.nav == Nav::ukf ? xh : x_;
@@ -366,6 +407,9 @@ class ClosedLoop {
   Mat12<double> LQ_;
   State<double> x_;
   Vec12<double> last_meas_;
+  Vec12<double> prev_output_ = Vec12<double>::Zero();
+  bool has_output_ = false;
+  int consecutive_gated_ = 0, stale_rejected_ = 0, recoveries_ = 0;
   Vec6<double> u_ = Vec6<double>::Zero();
   Record rec_;
   int n_truth_ = 1, steps_total_ = 0, k_ = 0, recorded_ = 0;
