@@ -39,10 +39,11 @@ inline std::string trailing_str(const std::vector<py::ssize_t>& t, bool batch) {
 
 /// Convert to a C-contiguous float64 array; TypeError naming the argument if impossible.
 inline Array to_array(py::handle obj, const char* name) {
-  if (obj.is_none()) throw py::type_error(std::string("argument '") + name + "' must be an array of numbers, got None");
+  if (obj.is_none())
+    throw py::type_error(std::string("argument '") + name + "' must be an array of numbers, got None");
   try {
     py::array raw = py::array::ensure(obj);
-    if (!raw) throw py::error_already_set();
+    if (!raw) throw py::type_error("");  // ensure() cleared numpy's error (e.g. a ragged list)
     if (raw.dtype().kind() == 'O' || raw.dtype().kind() == 'U' || raw.dtype().kind() == 'S' ||
         raw.dtype().kind() == 'c')
       throw py::type_error("");
@@ -54,6 +55,14 @@ inline Array to_array(py::handle obj, const char* name) {
   }
 }
 
+/// A finite input can still overflow (|x| ~ 1e155 squares to inf): never return a silent NaN/Inf (issue 8).
+inline void require_finite_result(const double* p, py::ssize_t n, const char* name) {
+  for (py::ssize_t i = 0; i < n; ++i)
+    if (!std::isfinite(p[i]))
+      throw py::value_error(std::string("argument '") + name +
+                            "' is too large in magnitude: the result is not finite (overflow)");
+}
+
 inline void require_finite(const Array& a, const char* name) {
   const double* p = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i)
@@ -62,8 +71,8 @@ inline void require_finite(const Array& a, const char* name) {
 }
 
 /// Validate a trailing shape; return the number of leading elements (1 for an unbatched input).
-inline py::ssize_t require_trailing(const Array& a, const std::vector<py::ssize_t>& trailing, const char* name,
-                                    bool allow_batch = true) {
+inline py::ssize_t require_trailing(const Array& a, const std::vector<py::ssize_t>& trailing,
+                                    const char* name, bool allow_batch = true) {
   const auto k = static_cast<py::ssize_t>(trailing.size());
   bool ok = a.ndim() >= k && (allow_batch || a.ndim() == k);
   for (py::ssize_t i = 0; ok && i < k; ++i) ok = a.shape(a.ndim() - k + i) == trailing[i];
@@ -97,9 +106,15 @@ inline Eigen::Matrix<double, R, C> fixed(py::handle obj, const char* name) {
   return Eigen::Map<const Fixed<R, C>>(a.data());
 }
 
-inline Vec3<double> vec3(py::handle obj, const char* name) { return fixed<3, 1>(obj, name); }
-inline Vec6<double> vec6(py::handle obj, const char* name) { return fixed<6, 1>(obj, name); }
-inline Mat3<double> mat3(py::handle obj, const char* name) { return fixed<3, 3>(obj, name); }
+inline Vec3<double> vec3(py::handle obj, const char* name) {
+  return fixed<3, 1>(obj, name);
+}
+inline Vec6<double> vec6(py::handle obj, const char* name) {
+  return fixed<6, 1>(obj, name);
+}
+inline Mat3<double> mat3(py::handle obj, const char* name) {
+  return fixed<3, 3>(obj, name);
+}
 
 /// True if R is a rotation within tol (orthogonality and determinant).
 inline bool is_rotation(const Mat3<double>& R, double tol = 1e-6) {

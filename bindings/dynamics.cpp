@@ -119,6 +119,7 @@ py::object potential(const F& f, py::handle x_obj) {
     py::gil_scoped_release nogil;
     for (py::ssize_t i = 0; i < pts.n; ++i) po[i] = f.potential(pts.at(i));
   }
+  py_detail::require_finite_result(po, pts.n, "x");
   if (pts.x.ndim() == 1) return py::float_(po[0]);
   return std::move(out);
 }
@@ -129,8 +130,11 @@ Array acceleration(const F& f, py::handle x_obj) {
   require_outside(f, pts, "x");
   Array out = py_detail::make_like(pts.x, 1, {3});
   double* po = out.mutable_data();
-  py::gil_scoped_release nogil;
-  for (py::ssize_t i = 0; i < pts.n; ++i) Eigen::Map<Vec3<double>>(po + 3 * i) = f.acceleration(pts.at(i));
+  {
+    py::gil_scoped_release nogil;
+    for (py::ssize_t i = 0; i < pts.n; ++i) Eigen::Map<Vec3<double>>(po + 3 * i) = f.acceleration(pts.at(i));
+  }
+  py_detail::require_finite_result(po, 3 * pts.n, "x");
   return out;
 }
 
@@ -140,8 +144,11 @@ Array hessian(const F& f, py::handle x_obj) {
   require_outside(f, pts, "x");
   Array out = py_detail::make_like(pts.x, 1, {3, 3});
   double* po = out.mutable_data();
-  py::gil_scoped_release nogil;
-  for (py::ssize_t i = 0; i < pts.n; ++i) Eigen::Map<RowMat3>(po + 9 * i) = f.hessian(pts.at(i));
+  {
+    py::gil_scoped_release nogil;
+    for (py::ssize_t i = 0; i < pts.n; ++i) Eigen::Map<RowMat3>(po + 9 * i) = f.hessian(pts.at(i));
+  }
+  py_detail::require_finite_result(po, 9 * pts.n, "x");
   return out;
 }
 
@@ -274,6 +281,8 @@ py::tuple rigid_body_wrench(py::handle field, py::handle R_obj, py::handle r_obj
       Eigen::Map<Vec3<double>>(pF + 3 * i) = w.tail<3>();
     }
   }
+  py_detail::require_finite_result(pM, 3 * n, "r");
+  py_detail::require_finite_result(pF, 3 * n, "r");
   return py::make_tuple(M, F);
 }
 
@@ -287,10 +296,13 @@ Array point_acceleration(py::handle field, py::handle r_obj, double spin_rate, d
     if (f.inside(RNB.transpose() * pts.at(i))) throw_inside(f, "r", pts.x, i, pts.at(i));
   Array out = py_detail::make_like(pts.x, 1, {3});
   double* po = out.mutable_data();
-  py::gil_scoped_release nogil;
-  for (py::ssize_t i = 0; i < pts.n; ++i)
-    Eigen::Map<Vec3<double>>(po + 3 * i) =
-        dynamics::gravity_acceleration_N<double>(f, spin_rate, t, pts.at(i));
+  {
+    py::gil_scoped_release nogil;
+    for (py::ssize_t i = 0; i < pts.n; ++i)
+      Eigen::Map<Vec3<double>>(po + 3 * i) =
+          dynamics::gravity_acceleration_N<double>(f, spin_rate, t, pts.at(i));
+  }
+  py_detail::require_finite_result(po, 3 * pts.n, "r");
   return out;
 }
 
@@ -435,7 +447,10 @@ void bind_dynamics(py::module_ m) {
             py_detail::positive(c, "c");
             if (!(a >= b && b >= c))
               throw py::value_error("arguments 'a', 'b', 'c' must satisfy a >= b >= c > 0");
-            return D2::from_ellipsoid(mu, a, b, c);
+            const D2 f = D2::from_ellipsoid(mu, a, b, c);
+            if (!std::isfinite(f.c20()) || !std::isfinite(f.c22()))
+              throw py::value_error("arguments 'a', 'b', 'c' are too large in magnitude: a^2 overflows");
+            return f;
           },
           py::arg("mu"), py::arg("a"), py::arg("b"), py::arg("c"),
           "The degree-2 field of a homogeneous ellipsoid with semi-axes a >= b >= c [m] along x, y, z of B: "
@@ -489,6 +504,8 @@ void bind_dynamics(py::module_ m) {
           throw py::value_error("arguments 'a', 'b', 'c' must satisfy a >= b >= c > 0");
         double c20, c22, r_ref;
         D2::ellipsoid_coefficients(a, b, c, c20, c22, r_ref);
+        if (!std::isfinite(c20) || !std::isfinite(c22))
+          throw py::value_error("arguments 'a', 'b', 'c' are too large in magnitude: a^2 overflows");
         return py::make_tuple(c20, c22, r_ref);
       },
       py::arg("a"), py::arg("b"), py::arg("c"),
@@ -556,6 +573,8 @@ void bind_dynamics(py::module_ m) {
       [](const RigidBody<double>& b, py::handle V, py::handle u) {
         const Vec6<double> Vd =
             dynamics::twist_rate<double>(b, py_detail::vec6(V, "V"), py_detail::vec6(u, "u"));
+        if (!Vd.allFinite())
+          throw py::value_error("arguments 'V' and 'u' are too large in magnitude: V_dot overflows");
         Array out({py::ssize_t(6)});
         Eigen::Map<Vec6<double>>(out.mutable_data()) = Vd;
         return out;

@@ -166,7 +166,11 @@ Filter make_filter(py::handle body, py::handle field, double spin_rate, py::hand
   }
   for (double al : {opt.alpha_state, opt.alpha_noise, opt.alpha_measurement})
     if (!(al > 0 && al <= 1)) throw py::value_error("argument 'alpha' must lie in (0, 1]");
-  if (!gate.is_none()) opt.gate = positive(gate.cast<double>(), "gate");
+  if (!gate.is_none()) {
+    if (!py::isinstance<py::float_>(gate) && !py::isinstance<py::int_>(gate))
+      throw py::type_error("argument 'gate' must be None or a number (the NIS threshold)");
+    opt.gate = positive(gate.cast<double>(), "gate");
+  }
   const State<double> x = to_state(x0, "x0");
   return Filter(m, x, cov12(P0, "P0"), cov12(Q, "Q"), cov12(R, "R"), opt, finite(t0, "t0"));
 }
@@ -268,8 +272,12 @@ h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9
       "nees",
       [](py::handle true_state, py::handle est_state, py::handle P) {
         const Model model;
-        return filter::nees(model, to_state(true_state, "true_state"), to_state(est_state, "est_state"),
-                            cov12(P, "P"));
+        const double e = filter::nees(model, to_state(true_state, "true_state"),
+                                      to_state(est_state, "est_state"), cov12(P, "P"));
+        if (!std::isfinite(e))
+          throw py::value_error(
+              "arguments 'true_state', 'est_state', 'P' are too large in magnitude: NEES overflows");
+        return e;
       },
       py::arg("true_state"), py::arg("est_state"), py::arg("P"),
       "Normalized estimation error squared e^T P^-1 e with e = phi^-1(x_hat, x_true) = [log(g_hat^-1 g); V - "
@@ -298,7 +306,14 @@ h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9
         positive(dof, "dof");
         Array a = to_array(x, "x");
         Array out(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
-        for (py::ssize_t i = 0; i < a.size(); ++i) out.mutable_data()[i] = filter::chi2_cdf(a.data()[i], dof);
+        for (py::ssize_t i = 0; i < a.size(); ++i) {
+          const double xi = a.data()[i];
+          if (std::isnan(xi)) throw py::value_error("argument 'x' must not be NaN");
+          // The limits exactly (the series would give inf/inf = NaN at +inf).
+          out.mutable_data()[i] = std::isinf(xi) ? (xi > 0 ? 1.0 : 0.0) : filter::chi2_cdf(xi, dof);
+          if (!std::isfinite(out.data()[i]))
+            throw py::value_error("argument 'dof' is too small: the distribution function is not finite");
+        }
         return out;
       },
       py::arg("x"), py::arg("dof"), "Chi-square distribution function, elementwise over x.");
@@ -325,6 +340,7 @@ h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9
         const Vec12 b = bias.is_none() ? Vec12::Zero().eval() : vec12(bias, "bias");
         Array out({12});
         Eigen::Map<Vec12>(out.mutable_data()) = filter::measure_noisy(kind, x, zeta, b);
+        require_finite_result(out.data(), 12, "noise");
         return out;
       },
       py::arg("state"), py::arg("measurement") = "pose", py::arg("noise") = py::none(),
@@ -338,6 +354,7 @@ h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9
         Array out({12});
         Eigen::Map<Vec12>(out.mutable_data()) =
             filter::residual(to_measurement(measurement), vec12(z_meas, "z_meas"), vec12(z_pred, "z_pred"));
+        require_finite_result(out.data(), 12, "z_meas");
         return out;
       },
       py::arg("z_meas"), py::arg("z_pred"), py::arg("measurement") = "pose",

@@ -136,7 +136,7 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
   const double* pi = in.data;
   const ssize_t n = in.n;
   ssize_t bad = -1;
-  bool non_finite = false;
+  bool non_finite = false, overflow = false;
   auto run = [&]() noexcept {
     for (ssize_t i = 0; i < n; ++i) {
       const double* a = pi + i * static_cast<ssize_t>(isz);
@@ -147,6 +147,11 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
       }
       if (!kernel(a, po + i * static_cast<ssize_t>(osz))) {
         bad = i;
+        return;
+      }
+      if (!all_finite<osz>(po + i * static_cast<ssize_t>(osz))) {  // finite input, overflowed result
+        bad = i;
+        overflow = true;
         return;
       }
     }
@@ -162,6 +167,9 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
     if (non_finite)
       throw py::value_error(std::string("argument '") + name + "' must be finite (found NaN or Inf" + where +
                             ")");
+    if (overflow)
+      throw py::value_error(std::string("argument '") + name + "' is too large in magnitude" + where +
+                            ": the result overflows");
     throw py::value_error(std::string("argument '") + name + "' must be " + invalid +
                           (where.empty() ? "" : ";") + (where.empty() ? "" : " it is not" + where));
   }

@@ -66,7 +66,8 @@ inline BodyCheck check_body(const RigidBody<S>& body) noexcept {
   Eigen::SelfAdjointEigenSolver<Mat3<S>> es;
   es.computeDirect(Js, Eigen::EigenvaluesOnly);
   const Vec3<S> l = es.eigenvalues();  // ascending
-  if (!(l(0) > S(0))) return BodyCheck::inertia_not_positive;
+  // Relative to the largest moment: computeDirect returns ~1e-17 rather than 0 for diag(0, 1, 1) (issue 8).
+  if (!(l(0) > S(1e-12) * l(2))) return BodyCheck::inertia_not_positive;
   if (l(0) + l(1) < l(2) * (1 - S(1e-12))) return BodyCheck::triangle_inequality;
   return BodyCheck::ok;
 }
