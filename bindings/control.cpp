@@ -219,6 +219,8 @@ void bind_control(pybind11::module_ m) {
             double* p = out.mutable_data();
             for (py::ssize_t k = 0; k < n; ++k)
               Eigen::Map<Vec6<D>>(p + 6 * k) = c.wrench(b.state(k), b.ref(k), v6(g, k));
+            // Finite but huge inputs (|omega| ~ 1e156) overflow: never return a silent NaN (issue 8).
+            py_detail::require_finite_result(p, 6 * n, "state");
             return out;
           },
           py::arg("R"), py::arg("r"), py::arg("omega"), py::arg("v"), py::arg("ref_R"), py::arg("ref_r"),

@@ -293,6 +293,8 @@ h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9
           const double pi = a.data()[i];
           if (!(pi >= 0 && pi <= 1)) throw py::value_error("argument 'p' must lie in [0, 1]");
           out.mutable_data()[i] = filter::chi2_quantile(pi, dof);
+          if (std::isnan(out.data()[i]))  // +inf at p = 1 is exact; NaN (e.g. p = 5e-324) is not
+            throw py::value_error("argument 'p' is too close to 0 for this dof: the quantile underflows");
         }
         return out;
       },

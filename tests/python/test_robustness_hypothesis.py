@@ -349,11 +349,6 @@ def batched(x: Any, inner_in: tuple[int, ...], inner_out: tuple[int, ...]) -> Ca
     return ok
 
 
-OPEN = pytest.mark.xfail(
-    strict=False, reason="open robustness finding (issue 8 report); fix pending a rebuild"
-)
-
-
 # ---------------------------------------------------------------------------------------------------------
 # lie
 
@@ -554,7 +549,6 @@ def test_gravity_ellipsoid_coefficients(a: Any, b: Any, c: Any) -> None:
 BODY = dynamics.RigidBody(60.0, [4.97, 6.16, 8.37])
 
 
-@OPEN
 @examples(5000)
 @given(m=pos_floats(), J=st.one_of(covariances(3), arrays((3,)), st.just([1.0, 2.0, 8.0])))
 @counted
@@ -682,7 +676,7 @@ def test_filter_steps(P0: Any, u: Any, dt: Any, z: Any, noise: Any) -> None:
     # state stays finite, symmetric and positive definite whatever happened.
     try:
         f = tfilter.Ukf(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, P0, gate=42.6)
-    except ValueError:
+    except (ValueError, TypeError):
         f = tfilter.Ukf(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, R0, gate=42.6)
     if isinstance(dt, float) and math.isfinite(dt) and abs(dt) > 10:
         dt = math.copysign(10.0, dt)
