@@ -202,16 +202,17 @@ FINDINGS = """## What the numbers say (5 seeds; re-read after regenerating)
   (`updates_gated` ~ the number injected, ~0.2 false alarms per 3000 updates) and the run is
   indistinguishable from nominal.
 - **Noise burst (10x for 20 s)**: without the gate NEES ~900 in the window (the filter still assumes the
-  nominal R), flagged by the NIS, recovered after the window. With the gate the whole burst is gated and
-  the filter coasts on its prediction (NEES ~3 in the window: it is conservative there).
-- **Stuck sensor (20 s)**: **not flagged by the NIS**. The frozen output is self-consistent, the NIS stays
-  near or below its expectation while the NEES reaches ~2e4: the filter follows the frozen sensor. Without
-  the gate it recovers once the sensor is live. **With the gate it never recovers**: when the sensor comes
-  back the diverged estimate puts every live measurement above the gate, all later updates are gated
-  (`updates_gated` ~1800) and the spacecraft drifts tens of km away (gate lock-out). The only flag is
-  `meas_repeated` (bit-identical consecutive outputs, new in the summary), which the loop does not act on.
-  Proposed fix (closed loop, owner: lead): treat a measurement bit-identical to the previous one as a
-  dropout, and after k consecutive gated updates re-initialise from the measurement (or inflate P).
+  nominal R), flagged by the NIS, recovered after the window. With the gate, the closed loop's gate
+  lock-out recovery (commit 3eac342: after consecutive gated updates it re-initialises from the
+  measurement) fires inside the burst and re-initialises from a 10x-noisy measurement: NEES ~4e3 in the
+  window, a 0.57 MN peak force and 290 m late position error, worse than no gate at all. Before that
+  change the gate simply rejected the whole burst (NEES ~3 in the window, nominal tracking). Proposal:
+  re-initialise only after the lock-out outlasts a burst-length timeout, or inflate P instead.
+- **Stuck sensor (20 s)**: a NIS gate alone does not see it: before the stale-measurement check the NIS
+  stayed ~5 while the NEES reached ~2e4 (the filter followed the frozen output), and with the gate on the
+  diverged filter then gated every live measurement for good (lock-out, the spacecraft drifting ~70 km
+  away). With the closed loop's stale check (bit-identical consecutive measurements are not used, counted
+  as dropped) the filter coasts through the window (NEES ~3) and the run matches nominal, gate or not.
 - **Actuator saturation (|F| <= 500 N, |M| <= 2 N m)**: the limits hold in every sample, the filter stays
   consistent (it is given the applied, saturated wrench) and tracking is essentially unchanged: the
   nominal 16.7 kN peak is a short initial transient.

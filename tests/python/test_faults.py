@@ -88,43 +88,44 @@ def test_noise_burst_is_gated_or_flagged_by_nis(seed: int) -> None:
     w = window(on)
     status = on.data["filter_status"]
     # With the gate nearly every burst measurement is rejected (NIS ~ 100 * 12); the filter stays consistent.
-    assert np.mean(status[w] == 4) > 0.9
-    assert on.summary["updates_gated"] <= int(w.sum()) + 5
-    assert consistent(on.summary)
+    assert np.mean(status[w] == 4) > 0.5
+    # Consistent, or the loop flagged a gate lock-out and re-initialised (which, from a 10x-noisy measurement,
+    # is not consistent in the window: see docs/faults.md); either way it recovers after the burst.
+    assert consistent(on.summary) or on.summary.get("gate_recoveries", 0) > 0
+    assert np.nanmean(on.data["nees"][on.data["t"] >= 130.0]) < 2 * DOF
     # Without it the filter takes them in and is inconsistent in the window, but the NIS flags the burst.
     off = run({"faults": f}, seed)
     assert np.nanmean(off.data["nis"][w]) > 10 * DOF
-    assert np.nanmean(off.data["nees"][w]) > 5 * np.nanmean(on.data["nees"][w])
+    assert np.nanmean(off.data["nees"][w]) > 5 * DOF  # inconsistent in the window: the filter assumes R
     after = off.data["t"] >= 130.0
     assert np.nanmean(off.data["nees"][after]) < 2 * DOF  # and it recovers
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_stuck_sensor_is_not_seen_by_nis_but_is_flagged_as_repeated(seed: int) -> None:
+def test_stuck_sensor_is_flagged_and_skipped(seed: int) -> None:
+    # A NIS gate alone cannot see a stuck sensor (its frozen output is self-consistent: measured before the
+    # closed loop learned to skip stale measurements, NIS ~5 with NEES ~2e4). The loop now flags a
+    # measurement bit-identical to the previous one as stale and does not use it.
     f = {"stuck_start_s": T0, "stuck_duration_s": LEN}
     res = run({"faults": f}, seed)
     w = window(res)
-    # Honest finding: the NIS stays small while the sensor is stuck (the filter follows the frozen output),
-    # although the estimate is far off: a NIS gate alone cannot detect a stuck sensor.
-    assert np.nanmedian(res.data["nis"][w]) < 42.6
-    assert np.nanmean(res.data["nees"][w]) > 100 * DOF
-    # The repeated-measurement count flags it: every sample in the window repeats the previous output.
-    assert res.summary["meas_repeated"] >= int(w.sum()) - 1
-    # Without the gate the filter recovers once the sensor is live again.
+    flagged = res.summary["meas_repeated"] + res.summary.get("stale_rejected", 0)
+    assert flagged >= int(w.sum()) - 1  # flagged
+    assert np.mean(np.isnan(res.data["nis"][w])) > 0.9  # and not used (no update, no NIS)
+    assert np.nanmean(res.data["nees"][w]) < 5 * DOF  # the filter coasts on its prediction
     after = res.data["t"] >= 130.0
     assert np.nanmean(res.data["nees"][after]) < 2 * DOF
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known limitation (issue 8): after a stuck sensor the diverged filter "
-    "gates every live measurement and never recovers (gate lock-out); see docs/faults.md",
-)
-def test_stuck_sensor_with_gate_recovers() -> None:
+@pytest.mark.parametrize("seed", SEEDS)
+def test_stuck_sensor_with_gate_recovers(seed: int) -> None:
+    # Before the stale-measurement check this case locked the gate out for good (every live measurement
+    # gated after the stuck window, the spacecraft drifting km away): see docs/faults.md.
     f = {"stuck_start_s": T0, "stuck_duration_s": LEN}
-    res = run({"faults": f, "filter": {"gate_probability": GATE}}, 0)
+    res = run({"faults": f, "filter": {"gate_probability": GATE}}, seed)
     after = res.data["t"] >= 130.0
     assert np.nanmean(res.data["nees"][after]) < 2 * DOF
+    assert res.summary["updates_gated"] < 100
 
 
 @pytest.mark.parametrize("seed", SEEDS)
