@@ -75,7 +75,7 @@ CASES: list[tuple[str, str, dict[str, Any]]] = [
     ),
     (
         "saturation",
-        "|F| <= 500 N, |M| <= 2 N m (norm), gate off",
+        "‖F‖ <= 500 N, ‖M‖ <= 2 N m (norm), gate off",
         {"control": {"max_force_N": 500.0, "max_torque_Nm": 2.0}},
     ),
 ]
