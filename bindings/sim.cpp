@@ -187,7 +187,7 @@ Config make_config(const py::dict& d) {
   c.ukf.alpha_state = c.ukf.alpha_noise = c.ukf.alpha_measurement = alpha;
   c.gate_probability = get_float_or(d, "gate_probability", 0.0);
   c.reject_stale = get_bool_or(d, "reject_stale", true);
-  c.gate_recovery_after = d.contains("gate_recovery_after") ? d["gate_recovery_after"].cast<int>() : 20;
+  c.gate_recovery_after = d.contains("gate_recovery_after") ? d["gate_recovery_after"].cast<int>() : 300;
   if (c.gate_recovery_after < 0) throw py::value_error("config['gate_recovery_after']: expected an integer >= 0");
   if (!(c.gate_probability >= 0 && c.gate_probability < 1))
     throw py::value_error("config['gate_probability']: expected 0 (off) or a number in (0, 1)");

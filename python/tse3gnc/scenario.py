@@ -179,7 +179,7 @@ _SCHEMA: dict[str, list[_Key]] = {
         _Key("substeps", "int", required=False, default=1, check=lambda x: x >= 1, expect=">= 1"),
         _Key("gate_probability", "float", required=False, default=None, expect="in (0, 1)"),
         _Key("reject_stale", "bool", required=False, default=True),
-        _Key("gate_recovery_after", "int", required=False, default=20, check=lambda x: x >= 0, expect=">= 0"),
+        _Key("gate_recovery_after", "int", required=False, default=300, check=lambda x: x >= 0, expect=">= 0"),
         _Key("sigma0_theta_rad", "float", check=_sigma, expect=_SIGMA_RANGE),
         _Key("sigma0_r_m", "float", check=_sigma, expect=_SIGMA_RANGE),
         _Key("sigma0_omega_rps", "float", check=_sigma, expect=_SIGMA_RANGE),

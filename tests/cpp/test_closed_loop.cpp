@@ -183,7 +183,7 @@ TEST(ClosedLoop, BadConfigEndsAtOnce) {
 namespace {
 
 TEST(ClosedLoop, StuckSensorIsRejectedAndGateLockOutRecovers) {
-  auto c = bennu(200.0);
+  auto c = bennu(250.0);
   c.faults.stuck_start = 100.0;
   c.faults.stuck_duration = 20.0;
   c.gate_probability = 0.9999;

@@ -83,9 +83,10 @@ struct ClosedLoopConfig {
   double gate_probability = 0.0;  ///< chi-square gate at this probability (0: off)
   /// Sensor-health checks (issue 8): a measurement bit-identical to the previous output is a stale
   /// (stuck) sensor and is not used; after this many consecutive gated updates the estimate is taken as
-  /// lost and the filter is re-initialised from the measurement (0: never).
+  /// lost and the filter is re-initialised from the measurement (0: never). The default, 30 s at 10 Hz, lets
+  /// the gate ride out noise bursts (re-initialising from a burst's noisy output would be worse).
   bool reject_stale = true;
-  int gate_recovery_after = 20;
+  int gate_recovery_after = 300;
   SensorFaults faults{};
 
   Guidance guidance = guidance::Hover<double>{};
