@@ -46,9 +46,12 @@ bench-cpp: sysdeps venv
 cpp-test: cpp
 	cd $(CPP_BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on the C++ suite. SAN_TESTS selects the test files (about
+# 100 s of CPU each to build under ASan); the two long closed-loop/health soak tests are left out by default.
+SAN_TESTS ?= ^test_(so3|se3|ukf|tse3_filter|closed_loop|control|gravity|polyhedron|spherical_harmonics|integrators|wrench|srp|guidance|ekf)$$
 sanitize: sysdeps venv
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON \
-	      -DTSE3GNC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="-O1" >/dev/null
+	      -DTSE3GNC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="-O1" -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' >/dev/null
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
