@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tse3gnc/conventions.hpp"
+#include "tse3gnc/lie/so3.hpp"
 
 namespace tse3gnc::py_detail {
 
@@ -127,7 +128,9 @@ inline Mat3<double> rotation(py::handle obj, const char* name, double tol = 1e-6
   if (!is_rotation(R, tol))
     throw py::value_error(std::string("argument '") + name +
                           "' must be a rotation matrix (R^T R = I and det R = 1 within 1e-6)");
-  return R;
+  // Accepted within 1e-6, then made orthonormal to round-off (polar factor), so that states built from it
+  // stay on SO(3) to 1e-15 rather than carrying the caller's 1e-6.
+  return so3::project<double>(R);
 }
 
 inline double positive(double x, const char* name) {
