@@ -12,12 +12,12 @@ from __future__ import annotations
 import os as _os
 from typing import Any
 
-# Developer builds: a CMake build tree can provide the compiled module (TSE3GNC_CORE_DIR=<build>/python/tse3gnc).
+# Developer builds: a CMake build tree can provide the module (TSE3GNC_CORE_DIR=<build>/python/tse3gnc).
 _dev = _os.environ.get("TSE3GNC_CORE_DIR")
 if _dev:
     __path__.append(_dev)  # type: ignore[name-defined]  # noqa: F821
 
-from . import _core  # noqa: E402
+from . import _core  # noqa: E402, F401
 from .results import Result  # noqa: E402
 from .run import run  # noqa: E402
 from .scenario import Scenario, ScenarioError, list_scenarios  # noqa: E402

@@ -43,7 +43,9 @@ def summary_table(summaries: list[dict[str, Any]]) -> str:
     est = [s["est_rms"] for s in summaries]
     lines.append(
         "| estimation RMS: theta [deg], r [m], omega [deg/s], v [m/s] | "
-        + " | ".join(f"{e['theta_deg']:.3g}, {e['r_m']:.3g}, {e['omega_dps']:.3g}, {e['v_mps']:.3g}" for e in est)
+        + " | ".join(
+            f"{e['theta_deg']:.3g}, {e['r_m']:.3g}, {e['omega_dps']:.3g}, {e['v_mps']:.3g}" for e in est
+        )
         + " |"
     )
     return "\n".join(lines)
@@ -84,7 +86,13 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from .scenario import Scenario
 
     out = Path(args.out)
-    cases = [("bennu", "ukf"), ("bennu", "truth"), ("pan", "ukf"), ("pan", "truth"), ("bennu_realistic", "ukf")]
+    cases = [
+        ("bennu", "ukf"),
+        ("bennu", "truth"),
+        ("pan", "ukf"),
+        ("pan", "truth"),
+        ("bennu_realistic", "ukf"),
+    ]
     summaries = []
     for name, nav in cases:
         scenario = Scenario.load(name)
@@ -96,7 +104,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     (out / "summary.md").write_text("# tse3gnc demo: the paper's case studies, corrected\n\n" + table + "\n")
     (out / "summary.json").write_text(json.dumps(summaries, indent=2) + "\n")
     print(table)
-    print(f"\nfigures, data (run.nc) and summaries are in {out.resolve()}/<scenario>_<nav>/; table in {out}/summary.md")
+    print(
+        f"\nfigures, data (run.nc) and summaries are in {out.resolve()}/<scenario>_<nav>/;"
+        f" table in {out}/summary.md"
+    )
     return 0
 
 
@@ -117,7 +128,9 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--out", help="output folder (default results/<scenario>_<nav>)")
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--nav", choices=("ukf", "truth"), default=None)
-    r.add_argument("--filter", choices=("ukf", "ekf"), default=None, help="navigation filter (default: scenario's)")
+    r.add_argument(
+        "--filter", choices=("ukf", "ekf"), default=None, help="navigation filter (default: scenario's)"
+    )
     r.add_argument("--no-figures", action="store_true")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(fn=_cmd_run)

@@ -46,7 +46,7 @@ def point_acceleration(
     field: Any, r: ArrayLike, spin_rate: float = 0.0, t: float = 0.0
 ) -> NDArray[np.float64]: ...  # (..., 3) in N -> (..., 3) in N
 
-from .gravity_hifi import Polyhedron as Polyhedron
-from .gravity_hifi import SphericalHarmonics as SphericalHarmonics
-from .gravity_hifi import SrpCannonball as SrpCannonball
-from .gravity_hifi import SrpPlates as SrpPlates
+from .gravity_hifi import Polyhedron as Polyhedron  # noqa: E402
+from .gravity_hifi import SphericalHarmonics as SphericalHarmonics  # noqa: E402
+from .gravity_hifi import SrpCannonball as SrpCannonball  # noqa: E402
+from .gravity_hifi import SrpPlates as SrpPlates  # noqa: E402

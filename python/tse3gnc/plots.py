@@ -23,7 +23,12 @@ def _ellipsoid(ax: Any, semi_axes: np.ndarray) -> None:
     u, v = np.mgrid[0 : 2 * np.pi : 40j, 0 : np.pi : 20j]
     a, b, c = semi_axes
     ax.plot_surface(
-        a * np.cos(u) * np.sin(v), b * np.sin(u) * np.sin(v), c * np.cos(v), color="tan", alpha=0.5, linewidth=0
+        a * np.cos(u) * np.sin(v),
+        b * np.sin(u) * np.sin(v),
+        c * np.cos(v),
+        color="tan",
+        alpha=0.5,
+        linewidth=0,
     )
 
 
@@ -66,7 +71,12 @@ def states(result: Any, path: Path) -> None:
     rows = [
         ("Theta [deg]", np.degrees(d["meas_theta"]), np.degrees(d["est_theta"]), np.degrees(d["true_theta"])),
         ("r [km]", d["meas_r"] / 1e3, d["est_r"] / 1e3, d["true_r"] / 1e3),
-        ("omega [deg/s]", np.degrees(d["meas_omega"]), np.degrees(d["est_omega"]), np.degrees(d["true_omega"])),
+        (
+            "omega [deg/s]",
+            np.degrees(d["meas_omega"]),
+            np.degrees(d["est_omega"]),
+            np.degrees(d["true_omega"]),
+        ),
         ("v [m/s]", d["meas_v"], d["est_v"], d["true_v"]),
     ]
     fig, axes = plt.subplots(4, 3, figsize=(12, 10), sharex=True)
@@ -100,7 +110,9 @@ def estimation_errors(result: Any, path: Path) -> None:
     fig, axes = plt.subplots(4, 3, figsize=(12, 10), sharex=True)
     for k in range(12):
         ax = axes[k // 3, k % 3]
-        ax.fill_between(t, -3 * sig[:, k] * scale[k], 3 * sig[:, k] * scale[k], color="tab:blue", alpha=0.2, lw=0)
+        ax.fill_between(
+            t, -3 * sig[:, k] * scale[k], 3 * sig[:, k] * scale[k], color="tab:blue", alpha=0.2, lw=0
+        )
         ax.plot(t, err[:, k] * scale[k], color="k", lw=0.6)
         ax.set_ylabel(f"{names[k // 3]} {'xyz'[k % 3]}")
         lim = 3.5 * np.nanmax(sig[len(t) // 5 :, k] * scale[k]) if len(t) > 5 else None

@@ -55,7 +55,9 @@ _COMPONENTS = [f"{g}_{a}" for g in ("theta", "rho", "omega", "v") for a in "xyz"
 
 def rotation_angle(R: np.ndarray) -> np.ndarray:
     """Rotation angle of (..., 3, 3) matrices, accurate near 0 and pi (atan2 of |vee| and trace)."""
-    s = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1)
+    s = 0.5 * np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1
+    )
     c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
     return np.arctan2(np.linalg.norm(s, axis=-1), c)
 
@@ -79,7 +81,9 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
     """The run summary (see SUMMARY_KEYS) from the raw arrays of the closed loop."""
     t = data["t"]
     # Distance to the reference point (hover) or to the reference orbit (closest point), from the C++ loop.
-    pos_err = data["track_dist"] if "track_dist" in data else np.linalg.norm(data["true_r"] - data["ref_r"], axis=1)
+    pos_err = (
+        data["track_dist"] if "track_dist" in data else np.linalg.norm(data["true_r"] - data["ref_r"], axis=1)
+    )
     att_err = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", data["ref_R"], data["true_R"])))
     e0 = float(pos_err[0])
     late = t >= 0.5 * t[-1]
@@ -132,14 +136,17 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
         "t_collision_s": _first_time(t, data.get("surface_level"), 1.0),
         "stale_rejected": int(data.get("stale_rejected", 0)),
         "gate_recoveries": int(data.get("gate_recoveries", 0)),
-        "min_surface_level": _none_if_nan(float(np.min(data["surface_level"]))) if "surface_level" in data else None,
+        "min_surface_level": _none_if_nan(float(np.min(data["surface_level"])))
+        if "surface_level" in data
+        else None,
         **_fault_flags(data),
     }
 
 
 def _fault_flags(data: dict[str, np.ndarray]) -> dict[str, int]:
     """Fault indicators (issue 8): gated updates, missing measurements, and measurements bit-identical to the
-    previous one (a real sensor's noise never repeats exactly: a stuck sensor, which a NIS gate cannot see)."""
+    previous one (a real sensor's noise never repeats exactly: a stuck sensor, which a NIS gate cannot
+    see)."""
     ok = np.asarray(data.get("meas_ok", np.ones(len(data["t"]), bool)), bool)
     status = np.asarray(data.get("filter_status", np.zeros(len(data["t"]))))
     meas = np.asarray(data["meas"])
@@ -166,14 +173,34 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
     vec = ("time", "axis")
     mat = ("time", "row", "col")
     units = {
-        "true_r": "m", "est_r": "m", "ref_r": "m", "true_r_body": "m", "est_r_body": "m", "ref_r_body": "m",
-        "true_v": "m/s", "est_v": "m/s", "ref_v": "m/s",
-        "true_omega": "rad/s", "est_omega": "rad/s",
-        "true_theta": "rad", "est_theta": "rad", "ref_theta": "rad",
-        "true_R": "1", "est_R": "1", "ref_R": "1",
-        "meas": "mixed: rad, m, rad/s, m/s", "err": "mixed: rad, m, rad/s, m/s", "sigma": "mixed: rad, m, rad/s, m/s",
-        "moment": "N m", "force": "N", "nis": "1", "nees": "1", "pos_err": "m", "att_err": "deg",
-        "track_dist": "m", "surface_level": "1",
+        "true_r": "m",
+        "est_r": "m",
+        "ref_r": "m",
+        "true_r_body": "m",
+        "est_r_body": "m",
+        "ref_r_body": "m",
+        "true_v": "m/s",
+        "est_v": "m/s",
+        "ref_v": "m/s",
+        "true_omega": "rad/s",
+        "est_omega": "rad/s",
+        "true_theta": "rad",
+        "est_theta": "rad",
+        "ref_theta": "rad",
+        "true_R": "1",
+        "est_R": "1",
+        "ref_R": "1",
+        "meas": "mixed: rad, m, rad/s, m/s",
+        "err": "mixed: rad, m, rad/s, m/s",
+        "sigma": "mixed: rad, m, rad/s, m/s",
+        "moment": "N m",
+        "force": "N",
+        "nis": "1",
+        "nees": "1",
+        "pos_err": "m",
+        "att_err": "deg",
+        "track_dist": "m",
+        "surface_level": "1",
     }
     desc = {
         "true_r": "true position of the centre of mass in N",

@@ -47,7 +47,12 @@ def _attitude(table: dict[str, Any]) -> np.ndarray:
 
 
 def _sigmas(table: dict[str, Any], prefix: str = "sigma_") -> np.ndarray:
-    s = [table[f"{prefix}theta_rad"], table[f"{prefix}r_m"], table[f"{prefix}omega_rps"], table[f"{prefix}v_mps"]]
+    s = [
+        table[f"{prefix}theta_rad"],
+        table[f"{prefix}r_m"],
+        table[f"{prefix}omega_rps"],
+        table[f"{prefix}v_mps"],
+    ]
     return np.repeat(np.asarray(s, dtype=float), 3)
 
 
@@ -57,7 +62,9 @@ def _gravity(cfg: dict[str, Any], source: str = "<dict>") -> dict[str, Any]:
     out: dict[str, Any] = {"model": g["model"], "mu": float(body["mu"]), "a": a, "b": b, "c": c}
     if g["model"] == "degree2":
         if g["from_ellipsoid"]:
-            out.update(c20=(2 * c * c - a * a - b * b) / (10 * a * a), c22=(a * a - b * b) / (20 * a * a), r_ref=a)
+            out.update(
+                c20=(2 * c * c - a * a - b * b) / (10 * a * a), c22=(a * a - b * b) / (20 * a * a), r_ref=a
+            )
         else:
             out.update(c20=float(g["c20"]), c22=float(g["c22"]), r_ref=float(g["r_ref_m"]))
     if g.get("file"):
@@ -82,8 +89,16 @@ def sim_config(
     if cfg["initial"]["v_mps"] is not None:
         v0_N = np.asarray(cfg["initial"]["v_mps"], dtype=float)
     else:
-        v0_N = math.sqrt(mu / float(np.linalg.norm(r0))) * np.asarray(cfg["initial"]["v_circular_factor"], dtype=float)
-    gd, ctl, flt, sen, pn = cfg["guidance"], cfg["control"], cfg["filter"], cfg["sensors"], cfg["process_noise"]
+        v0_N = math.sqrt(mu / float(np.linalg.norm(r0))) * np.asarray(
+            cfg["initial"]["v_circular_factor"], dtype=float
+        )
+    gd, ctl, flt, sen, pn = (
+        cfg["guidance"],
+        cfg["control"],
+        cfg["filter"],
+        cfg["sensors"],
+        cfg["process_noise"],
+    )
     faults = cfg["faults"]
     grav = _gravity(cfg, scenario.source)
     out: dict[str, Any] = {
@@ -168,7 +183,9 @@ def _postprocess(raw: dict[str, Any], cfg: dict[str, Any]) -> dict[str, np.ndarr
     # r_B = R_NB(t)^T r_N, R_NB(t) = exp(w t e_z^)
     for who in ("true", "est", "ref"):
         r = data[f"{who}_r"]
-        data[f"{who}_r_body"] = np.stack([c * r[:, 0] + s * r[:, 1], -s * r[:, 0] + c * r[:, 1], r[:, 2]], axis=1)
+        data[f"{who}_r_body"] = np.stack(
+            [c * r[:, 0] + s * r[:, 1], -s * r[:, 0] + c * r[:, 1], r[:, 2]], axis=1
+        )
     meas = data["meas"]
     data["meas_theta"], data["meas_r"] = meas[:, 0:3], meas[:, 3:6]
     data["meas_omega"], data["meas_v"] = meas[:, 6:9], meas[:, 9:12]

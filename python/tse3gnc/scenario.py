@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import copy
 import math
-import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import tomllib
 
 __all__ = ["Scenario", "ScenarioError", "scenario_dir", "list_scenarios"]
 
@@ -179,7 +179,9 @@ _SCHEMA: dict[str, list[_Key]] = {
         _Key("substeps", "int", required=False, default=1, check=lambda x: x >= 1, expect=">= 1"),
         _Key("gate_probability", "float", required=False, default=None, expect="in (0, 1)"),
         _Key("reject_stale", "bool", required=False, default=True),
-        _Key("gate_recovery_after", "int", required=False, default=300, check=lambda x: x >= 0, expect=">= 0"),
+        _Key(
+            "gate_recovery_after", "int", required=False, default=300, check=lambda x: x >= 0, expect=">= 0"
+        ),
         _Key("sigma0_theta_rad", "float", check=_sigma, expect=_SIGMA_RANGE),
         _Key("sigma0_r_m", "float", check=_sigma, expect=_SIGMA_RANGE),
         _Key("sigma0_omega_rps", "float", check=_sigma, expect=_SIGMA_RANGE),
@@ -212,10 +214,14 @@ _SCHEMA["srp"] = [
     _Key("model", "str", required=False, default="none", choices=("none", "cannonball", "box")),
     _Key("area_m2", "float", required=False, default=1.0, check=_pos, expect="> 0 (m^2)"),
     _Key("cr", "float", required=False, default=1.3, check=lambda x: 0 <= x <= 2, expect="in [0, 2]"),
-    _Key("size_m", "vec", (3,), required=False, default=None, check=_pos, expect="box sides lx, ly, lz > 0 (m)"),
+    _Key(
+        "size_m", "vec", (3,), required=False, default=None, check=_pos, expect="box sides lx, ly, lz > 0 (m)"
+    ),
     _Key("specular", "float", required=False, default=0.1, check=lambda x: 0 <= x <= 1, expect="in [0, 1]"),
     _Key("diffuse", "float", required=False, default=0.2, check=lambda x: 0 <= x <= 1, expect="in [0, 1]"),
-    _Key("sun_direction", "vec", (3,), required=False, default=None, expect="unit vector toward the sun in N"),
+    _Key(
+        "sun_direction", "vec", (3,), required=False, default=None, expect="unit vector toward the sun in N"
+    ),
     _Key("distance_au", "float", required=False, default=1.0, check=_pos, expect="> 0 (AU)"),
 ]
 
@@ -267,8 +273,11 @@ def _convert(value: Any, key: _Key, table: str, raw_name: str) -> Any:
             raise ScenarioError(f"{where}: expected a finite number, got {value!r}")
         return x
     # vec
-    if key.name == "inertia_kgm2" and isinstance(value, list) and len(value) == 3 and all(
-        isinstance(row, list) for row in value
+    if (
+        key.name == "inertia_kgm2"
+        and isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(row, list) for row in value)
     ):
         shape: tuple[int, ...] = (3, 3)
     else:
@@ -309,7 +318,9 @@ def _parse_table(raw: Mapping[str, Any], table: str) -> dict[str, Any]:
         if factor != 1.0:
             value = value * factor
         if key.check is not None and not key.check(value):
-            raise ScenarioError(f"{_where(table, raw_name)}: expected {_fmt_expected(key)}, got {raw[raw_name]!r}")
+            raise ScenarioError(
+                f"{_where(table, raw_name)}: expected {_fmt_expected(key)}, got {raw[raw_name]!r}"
+            )
         out[key.name] = value
         del canonical_suffix
     unknown = sorted(set(raw) - consumed - (set(_SCHEMA) if table == "" else set()))
@@ -335,7 +346,8 @@ def _validate(cfg: dict[str, Any]) -> None:
     ratio = top["filter_dt_s"] / top["truth_dt_s"]
     if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
         raise ScenarioError(
-            f"filter_dt_s: expected a whole multiple of truth_dt_s ({top['truth_dt_s']} s), got {top['filter_dt_s']}"
+            f"filter_dt_s: expected a whole multiple of truth_dt_s ({top['truth_dt_s']} s), "
+            f"got {top['filter_dt_s']}"
         )
     if top["duration_s"] < top["filter_dt_s"]:
         raise ScenarioError("duration_s: expected at least one filter step (>= filter_dt_s)")
@@ -347,7 +359,10 @@ def _validate(cfg: dict[str, Any]) -> None:
     body = cfg["body"]
     a, b, c = body["semi_axes_m"]
     if not (a >= b >= c > 0):
-        raise ScenarioError(f"[body] semi_axes_m: expected a >= b >= c > 0 (x longest, z shortest), got {[float(a), float(b), float(c)]}")
+        raise ScenarioError(
+            "[body] semi_axes_m: expected a >= b >= c > 0 (x longest, z shortest), "
+            f"got {[float(a), float(b), float(c)]}"
+        )
     if (body["spin_rate_rps"] is None) == (body["spin_period_s"] is None):
         raise ScenarioError("[body] spin_rate_rps or spin_period_h: give exactly one")
     if body["spin_rate_rps"] is None:
@@ -357,11 +372,15 @@ def _validate(cfg: dict[str, Any]) -> None:
     if model == "degree2":
         if grav["from_ellipsoid"]:
             if any(grav[k] is not None for k in ("c20", "c22", "r_ref_m")):
-                raise ScenarioError("[gravity] from_ellipsoid: give either from_ellipsoid = true or c20, c22, r_ref_m")
+                raise ScenarioError(
+                    "[gravity] from_ellipsoid: give either from_ellipsoid = true or c20, c22, r_ref_m"
+                )
         else:
             for k in ("c20", "c22", "r_ref_m"):
                 if grav[k] is None:
-                    raise ScenarioError(f"[gravity] {k}: missing; the degree2 model needs c20, c22 and r_ref_m")
+                    raise ScenarioError(
+                        f"[gravity] {k}: missing; the degree2 model needs c20, c22 and r_ref_m"
+                    )
     if model in ("spherical_harmonics", "polyhedron") and not grav["file"]:
         raise ScenarioError(f"[gravity] file: missing; the {model} model reads its data from a file")
     sc = cfg["spacecraft"]
@@ -371,7 +390,9 @@ def _validate(cfg: dict[str, Any]) -> None:
         what = "eigenvalues " + str(np.linalg.eigvalsh(0.5 * (J + J.T)).round(6).tolist())
         if not np.allclose(J, J.T, rtol=0, atol=1e-9 * (1 + np.abs(J).max())):
             what = "a matrix that is not symmetric"
-        raise ScenarioError(f"[spacecraft] inertia_kgm2: expected a symmetric positive-definite inertia, got {what}")
+        raise ScenarioError(
+            f"[spacecraft] inertia_kgm2: expected a symmetric positive-definite inertia, got {what}"
+        )
     ev = np.linalg.eigvalsh(J)
     if ev[0] + ev[1] < ev[2] * (1 - 1e-12):
         raise ScenarioError(
@@ -401,7 +422,9 @@ def _validate(cfg: dict[str, Any]) -> None:
     ctl = cfg["control"]
     a1, a2, a3 = ctl["a"]
     if not (a1 > a2 > a3 >= 1):
-        raise ScenarioError(f"[control] a: expected a1 > a2 > a3 >= 1, got {[float(a1), float(a2), float(a3)]}")
+        raise ScenarioError(
+            f"[control] a: expected a1 > a2 > a3 >= 1, got {[float(a1), float(a2), float(a3)]}"
+        )
     flt = cfg["filter"]
     gp = flt["gate_probability"]
     if gp is not None and not (0 < gp < 1):
@@ -409,7 +432,9 @@ def _validate(cfg: dict[str, Any]) -> None:
     srp = cfg["srp"]
     if srp["model"] != "none":
         if srp["sun_direction"] is None or not np.linalg.norm(srp["sun_direction"]) > 0:
-            raise ScenarioError("[srp] sun_direction: missing; expected a non-zero vector toward the sun in N")
+            raise ScenarioError(
+                "[srp] sun_direction: missing; expected a non-zero vector toward the sun in N"
+            )
         if srp["model"] == "box" and srp["size_m"] is None:
             raise ScenarioError("[srp] size_m: missing; the box model needs its sides lx, ly, lz")
         if srp["specular"] + srp["diffuse"] > 1:
@@ -440,7 +465,9 @@ class Scenario:
                 path = candidate
             else:
                 known = ", ".join(list_scenarios())
-                raise ScenarioError(f"scenario {str(name_or_path)!r}: no such file or built-in scenario ({known})")
+                raise ScenarioError(
+                    f"scenario {str(name_or_path)!r}: no such file or built-in scenario ({known})"
+                )
         if not path.exists():
             raise ScenarioError(f"scenario file {str(path)!r}: no such file")
         try:

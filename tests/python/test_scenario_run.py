@@ -45,7 +45,10 @@ def test_v0_is_inertial_and_converted_to_body_frame():
     [
         ({"spacecraft": {"mass_kg": -60.0}}, r"\[spacecraft\] mass_kg"),
         ({"spacecraft": {"inertia_kgm2": [1.0, 1.0, 5.0]}}, r"triangle inequality"),
-        ({"spacecraft": {"inertia_kgm2": [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]}}, r"positive-definite"),
+        (
+            {"spacecraft": {"inertia_kgm2": [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]}},
+            r"positive-definite",
+        ),
         ({"initial": {"r_m": [1.0, 2.0]}}, r"\[initial\] r_m: expected a list of 3 numbers"),
         ({"initial": {"r_m": [10.0, 0.0, 0.0]}}, r"outside the body"),
         ({"control": {"a": [1.0, 1.1, 1.2]}}, r"a1 > a2 > a3 >= 1"),
@@ -151,7 +154,9 @@ def test_cli_run_and_errors(tmp_path, capsys):
     p = tmp_path / "short.toml"
     text = (tse3gnc.scenario.scenario_dir() / "bennu_clear.toml").read_text()
     p.write_text(text.replace("duration_s = 300.0", "duration_s = 5.0"))
-    assert cli_main(["run", str(p), "--out", str(tmp_path / "o"), "--seed", "2", "--quiet", "--no-figures"]) == 0
+    assert (
+        cli_main(["run", str(p), "--out", str(tmp_path / "o"), "--seed", "2", "--quiet", "--no-figures"]) == 0
+    )
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["seed"] == 2
     p.write_text(text.replace("mass_kg = 60.0", "mass_kg = -1.0"))
     assert cli_main(["run", str(p), "--quiet"]) == 2
