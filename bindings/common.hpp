@@ -128,9 +128,11 @@ inline Mat3<double> rotation(py::handle obj, const char* name, double tol = 1e-6
   if (!is_rotation(R, tol))
     throw py::value_error(std::string("argument '") + name +
                           "' must be a rotation matrix (R^T R = I and det R = 1 within 1e-6)");
-  // Accepted within 1e-6, then made orthonormal to round-off (polar factor), so that states built from it
-  // stay on SO(3) to 1e-15 rather than carrying the caller's 1e-6.
-  return so3::project<double>(R);
+  // Accepted within 1e-6; one that is not orthonormal to round-off is replaced by its polar factor, so that
+  // states built from it stay on SO(3) to 1e-15 rather than carrying the caller's 1e-6.
+  if ((R.transpose() * R - Mat3<double>::Identity()).cwiseAbs().maxCoeff() > 1e-13)
+    return so3::project<double>(R);
+  return R;
 }
 
 inline double positive(double x, const char* name) {
