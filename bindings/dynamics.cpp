@@ -71,8 +71,10 @@ std::string at_index(const Array& a, py::ssize_t i, int trailing) {
   // Unravel i over the leading dimensions.
   std::vector<py::ssize_t> idx(a.ndim() - trailing);
   for (py::ssize_t k = static_cast<py::ssize_t>(idx.size()) - 1; k >= 0; --k) {
-    idx[k] = i % a.shape(k);
-    i /= a.shape(k);
+    const py::ssize_t n = a.shape(k);
+    if (n <= 0) return "";  // an empty dimension has no index (and no division by zero)
+    idx[k] = i % n;
+    i /= n;
   }
   std::string s = "[";
   for (size_t k = 0; k < idx.size(); ++k) s += (k ? ", " : "") + std::to_string(idx[k]);
@@ -263,7 +265,9 @@ py::tuple rigid_body_wrench(py::handle field, py::handle R_obj, py::handle r_obj
         py_detail::shape_str(R) + " and " + py_detail::shape_str(pts.x));
   const bool batch_r = lr.size() > 0, batch_R = lR.size() > 0;
   std::vector<py::ssize_t> lead = (batch_r && (pts.n != 1 || !batch_R)) ? lr : lR;
-  const py::ssize_t n = std::max(nR, pts.n);
+  // An empty batch on either side gives an empty result (never an index into the other, empty, array).
+  if (nR == 0 || pts.n == 0) lead = nR == 0 ? lR : lr;
+  const py::ssize_t n = (nR == 0 || pts.n == 0) ? 0 : std::max(nR, pts.n);
   for (py::ssize_t i = 0; i < n; ++i) {
     const py::ssize_t ir = pts.n == 1 ? 0 : i;
     if (f.inside(pts.at(ir))) throw_inside(f, "r", pts.x, ir, pts.at(ir));
