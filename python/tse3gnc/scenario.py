@@ -301,7 +301,6 @@ def _parse_table(raw: Mapping[str, Any], table: str) -> dict[str, Any]:
     consumed: set[str] = set()
     for key in keys:
         base, alts = key.base_and_units()
-        canonical_suffix = key.name[len(base) :]
         present = [(base + s, f) for s, f in alts.items() if base + s in raw]
         if len(present) > 1:
             names = " and ".join(n for n, _ in present)
@@ -322,7 +321,6 @@ def _parse_table(raw: Mapping[str, Any], table: str) -> dict[str, Any]:
                 f"{_where(table, raw_name)}: expected {_fmt_expected(key)}, got {raw[raw_name]!r}"
             )
         out[key.name] = value
-        del canonical_suffix
     unknown = sorted(set(raw) - consumed - (set(_SCHEMA) if table == "" else set()))
     if unknown:
         known = ", ".join(k.name for k in keys)
