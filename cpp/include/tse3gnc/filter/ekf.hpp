@@ -20,6 +20,7 @@
 #include <type_traits>
 
 #include "tse3gnc/conventions.hpp"
+#include "tse3gnc/filter/covariance.hpp"
 #include "tse3gnc/filter/tse3_jacobians.hpp"
 #include "tse3gnc/filter/ukf.hpp"  // UpdateResult (shared result type)
 
@@ -121,7 +122,8 @@ class Ekf {
     const VecM z0 = model_.predict_measurement(x_);
     const MatMN H = ekf_measurement_jacobian(model_, x_);
     const MatNM PHt = P_ * H.transpose();
-    MatM Pzz = H * PHt + R_;
+    const MatM Rz = residual_noise(model_, z0, R_);  // R in the residual's coordinates
+    MatM Pzz = H * PHt + Rz;
     symmetrize(Pzz);
     res.residual = model_.residual(z, z0);
     if (!Pzz.allFinite() || !res.residual.allFinite()) {
@@ -143,7 +145,7 @@ class Ekf {
     MatN IKH = MatN::Identity();
     IKH.noalias() -= K * H;
     MatN Pn = IKH * P_ * IKH.transpose();
-    Pn.noalias() += K * R_ * K.transpose();
+    Pn.noalias() += K * Rz * K.transpose();
     if (!Pn.allFinite() || !state_finite(xn)) {
       res.status = Status::rejected;
       return res;
@@ -158,38 +160,15 @@ class Ekf {
 
   /// Symmetrize and, if P is not positive definite, floor its eigenvalues. Returns true if it repaired.
   bool repair(MatN& P) const noexcept {
-    Eigen::LLT<MatN> llt(P);
-    if (llt.info() == Eigen::Success && P.diagonal().minCoeff() > S(0)) return false;
-    Eigen::SelfAdjointEigenSolver<MatN> es(P);
-    VecN d = es.eigenvalues();
-    const S top = std::max(d.cwiseAbs().maxCoeff(), S(0));
-    S floor = std::max(opt_.eig_floor_rel * top, opt_.eig_floor_abs);
-    if (!std::isfinite(floor)) floor = S(1);
-    for (int i = 0; i < N; ++i)
-      if (!(d(i) >= floor)) d(i) = floor;
-    P = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
-    symmetrize(P);
-    return true;
+    return repair_covariance<S, N>(P, opt_.eig_floor_rel, opt_.eig_floor_abs);
   }
 
  private:
-  template <class Mat>
-  static void symmetrize(Mat& A) noexcept {
-    A = (S(0.5) * (A + A.transpose())).eval();
-  }
   template <class U>
   static bool input_finite(const U& u) noexcept {
-    if constexpr (std::is_arithmetic_v<U>)
-      return std::isfinite(u);
-    else
-      return u.allFinite();
+    return detail::input_finite(u);
   }
-  static bool state_finite(const State& x) noexcept {
-    if constexpr (std::is_base_of_v<Eigen::MatrixBase<State>, State>)
-      return x.allFinite();
-    else
-      return x.all_finite();
-  }
+  static bool state_finite(const State& x) noexcept { return detail::state_finite(x); }
 
   Model model_;
   State x_;

@@ -25,6 +25,7 @@
 #include <type_traits>
 
 #include "tse3gnc/conventions.hpp"
+#include "tse3gnc/filter/covariance.hpp"
 
 namespace tse3gnc::filter {
 
@@ -230,7 +231,7 @@ class Ukf {
       }
     }
     const VecM ybar = wu_.wj * ysum;  // z_hat = z0 (+) ybar: w_m0 on the centre (Eq. 47 corrected)
-    MatM Pzz = wu_.wj * Pyy + wu_.mean_term(N) * (ybar * ybar.transpose()) + R_;
+    MatM Pzz = wu_.wj * Pyy + wu_.mean_term(N) * (ybar * ybar.transpose()) + residual_noise(model_, z0, R_);
     // sum_j xi_j = 0, so sum_j w_j xi_j (y_j - ybar)^T = w_j sum_j xi_j y_j^T.
     const MatNM Pxz = wu_.wj * Pxy;
     symmetrize(Pzz);
@@ -267,38 +268,15 @@ class Ukf {
 
   /// Symmetrize and, if P is not positive definite, floor its eigenvalues. Returns true if it repaired.
   bool repair(MatN& P) const noexcept {
-    Eigen::LLT<MatN> llt(P);
-    if (llt.info() == Eigen::Success && P.diagonal().minCoeff() > S(0)) return false;
-    Eigen::SelfAdjointEigenSolver<MatN> es(P);
-    VecN d = es.eigenvalues();
-    const S top = std::max(d.cwiseAbs().maxCoeff(), S(0));
-    S floor = std::max(opt_.eig_floor_rel * top, opt_.eig_floor_abs);
-    if (!std::isfinite(floor)) floor = S(1);
-    for (int i = 0; i < N; ++i)
-      if (!(d(i) >= floor)) d(i) = floor;
-    P = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
-    symmetrize(P);
-    return true;
+    return repair_covariance<S, N>(P, opt_.eig_floor_rel, opt_.eig_floor_abs);
   }
 
  private:
-  template <class Mat>
-  static void symmetrize(Mat& A) noexcept {
-    A = (S(0.5) * (A + A.transpose())).eval();
-  }
   template <class U>
   static bool input_finite(const U& u) noexcept {
-    if constexpr (std::is_arithmetic_v<U>)
-      return std::isfinite(u);
-    else
-      return u.allFinite();
+    return detail::input_finite(u);
   }
-  static bool state_finite(const State& x) noexcept {
-    if constexpr (std::is_base_of_v<Eigen::MatrixBase<State>, State>)
-      return x.allFinite();
-    else
-      return x.all_finite();
-  }
+  static bool state_finite(const State& x) noexcept { return detail::state_finite(x); }
 
   Model model_;
   State x_;
