@@ -15,6 +15,7 @@
 #include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/ekf.hpp"
+#include "tse3gnc/filter/iekf.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
 
 namespace tse3gnc {
@@ -24,6 +25,7 @@ namespace py = pybind11;
 using namespace py_detail;
 using namespace filter_bind;
 using EkfFilter = filter::Ekf<Model>;
+using IekfFilter = filter::Iekf<Model>;
 
 struct PyResult {
   std::string status;
@@ -45,7 +47,8 @@ Model make_model(py::handle body, py::handle field, double spin_rate, const std:
   return m;
 }
 
-EkfFilter make_ekf(py::handle body, py::handle field, double spin_rate, py::handle Q, py::handle R,
+template <class F>
+F make_baseline(py::handle body, py::handle field, double spin_rate, py::handle Q, py::handle R,
                    py::handle x0, py::handle P0, const std::string& measurement, py::handle alpha,
                    const std::string& method, int substeps, py::handle gate, py::handle bias, double t0) {
   const Model m = make_model(body, field, spin_rate, measurement, method, substeps, bias);
@@ -61,7 +64,7 @@ EkfFilter make_ekf(py::handle body, py::handle field, double spin_rate, py::hand
   filter::EkfOptions<double> opt;
   if (!gate.is_none()) opt.gate = positive(gate.cast<double>(), "gate");
   const State<double> x = to_state(x0, "x0");
-  return EkfFilter(m, x, cov12(P0, "P0"), cov12(Q, "Q"), cov12(R, "R"), opt, finite(t0, "t0"));
+  return F(m, x, cov12(P0, "P0"), cov12(Q, "Q"), cov12(R, "R"), opt, finite(t0, "t0"));
 }
 
 /// The methods shared by the baselines (the same as tse3gnc.filter.Ukf's).
@@ -94,7 +97,8 @@ void bind_common(Cls& c) {
           "state", [](const F& f) { return from_state(f.state()); }, "estimate (R, r, omega, v)")
       .def_property_readonly(
           "P", [](const F& f) { return from_mat12(f.covariance()); },
-          "covariance (12, 12) of the error [Theta, rho, omega, v]")
+          "covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ekf), "
+          "[Theta, rho, d_omega, nu] (Iekf)")
       .def_property_readonly("measurement", [](const F& f) { return to_string(f.model().measurement); })
       .def_property_readonly(
           "method", [](const F& f) { return f.model().method == dynamics::Method::rkmk4 ? "rkmk4" : "lgvi"; })
@@ -121,11 +125,30 @@ void bind_common(Cls& c) {
           py::arg("true_state"), "NEES of the current estimate against a true state (R, r, omega, v)");
 }
 
+/// jacobians(u, dt): (F, H) of the filter's model (ekf_transition, ekf_measurement_jacobian by ADL).
+template <class F, class Cls>
+void bind_jacobians(Cls& c) {
+  c.def(
+      "jacobians",
+      [](const F& f, py::handle u, double dt) {
+        const Vec6<double> uc = vec6(u, "u");
+        positive(dt, "dt");
+        Mat12 Fm, G;
+        if (ekf_transition(f.model(), f.state(), uc, f.time(), dt, Fm, G) != Status::ok)
+          throw py::value_error(
+              "the transition could not be evaluated (a stage lies inside the field's domain)");
+        return py::make_tuple(from_mat12(Fm), from_mat12(ekf_measurement_jacobian(f.model(), f.state())));
+      },
+      py::arg("u"), py::arg("dt"),
+      "(F, H) at the current estimate and time: the transition over dt with u held and the measurement "
+      "Jacobian, both (12, 12) in this filter's error coordinates.");
+}
+
 }  // namespace
 
 void bind_filter_baselines(pybind11::module_ m) {
   py::class_<PyResult>(m, "BaselineUpdateResult",
-                       "Result of Ekf.update: status, NIS and the innovation (the fields of UpdateResult).")
+                       "Result of Ekf.update and Iekf.update: status, NIS and the innovation (the fields of UpdateResult).")
       .def_readonly("status", &PyResult::status,
                     "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
                     "'rejected' or 'non_finite_input' (state and P unchanged)")
@@ -154,26 +177,30 @@ the gravity wrench's dependence on attitude and position including the gravity g
 analytic H (blockdiag(I, R, I, I) for 'pose', I for 'se3_log', corrected for a bias) and Joseph-form P.
 `alpha` is accepted for interchangeability with Ukf and ignored. `gate`: NIS threshold; None disables.
 )doc");
-  ekf.def(py::init(&make_ekf), py::arg("body"), py::arg("field"), py::arg("spin_rate"), py::arg("Q"),
+  ekf.def(py::init(&make_baseline<EkfFilter>), py::arg("body"), py::arg("field"), py::arg("spin_rate"), py::arg("Q"),
           py::arg("R"), py::arg("x0"), py::arg("P0"), py::arg("measurement") = "pose",
           py::arg("alpha") = 1e-3, py::arg("method") = "rkmk4", py::arg("substeps") = 1,
           py::arg("gate") = py::none(), py::arg("bias") = py::none(), py::arg("t0") = 0.0);
   bind_common<EkfFilter>(ekf);
-  ekf.def(
-      "jacobians",
-      [](const EkfFilter& f, py::handle u, double dt) {
-        const Vec6<double> uc = vec6(u, "u");
-        positive(dt, "dt");
-        Mat12 F;
-        if (filter::tse3_transition<double>(f.model(), f.state(), uc, f.time(), dt, F) != Status::ok)
-          throw py::value_error(
-              "the transition could not be evaluated (a stage lies inside the field's domain)");
-        return py::make_tuple(from_mat12(F),
-                              from_mat12(filter::tse3_measurement_jacobian(f.model(), f.state())));
-      },
-      py::arg("u"), py::arg("dt"),
-      "(F, H) at the current estimate and time: the transition over dt with u held and the measurement "
-      "Jacobian, both (12, 12) in the error coordinates [Theta, rho, omega, v].");
+  bind_jacobians<EkfFilter>(ekf);
+
+  py::class_<IekfFilter> iekf(m, "Iekf", R"doc(
+Invariant extended Kalman filter on the TSE(3) model (filter/iekf.hpp), with the constructor and methods of
+Ekf and Ukf (`alpha` accepted and ignored).
+
+The error is the left-invariant error of the extended pose X = (R, r, u), u = R v, with the angular velocity
+Euclidean: xi = [Theta, rho, d_omega, nu] of phi(x, xi) = X exp_SE2(3)([Theta, rho, nu]), omega + d_omega.
+P (and `nees`) are in these coordinates. The pose measurement's position residual is rotated into the
+predicted body frame (a left-invariant observation: H = [I 0] on the pose rows without a bias), its noise
+rotated with it. Same dynamics, process noise (in the TSE(3) sense of Ukf and Ekf) and measurement models.
+The kinematics are invariant; gravity and Euler's equation make the transition depend on the estimate.
+)doc");
+  iekf.def(py::init(&make_baseline<IekfFilter>), py::arg("body"), py::arg("field"), py::arg("spin_rate"),
+           py::arg("Q"), py::arg("R"), py::arg("x0"), py::arg("P0"), py::arg("measurement") = "pose",
+           py::arg("alpha") = 1e-3, py::arg("method") = "rkmk4", py::arg("substeps") = 1,
+           py::arg("gate") = py::none(), py::arg("bias") = py::none(), py::arg("t0") = 0.0);
+  bind_common<IekfFilter>(iekf);
+  bind_jacobians<IekfFilter>(iekf);
 }
 
 }  // namespace tse3gnc

@@ -17,6 +17,7 @@
 #include "tse3gnc/dynamics/gravity/polyhedron.hpp"
 #include "tse3gnc/dynamics/gravity/sh_file.hpp"
 #include "tse3gnc/filter/ekf.hpp"
+#include "tse3gnc/filter/iekf.hpp"
 #include "tse3gnc/sim/closed_loop.hpp"
 
 namespace tse3gnc {
@@ -26,7 +27,8 @@ namespace py = pybind11;
 using py_detail::Array;
 using Field = gravity::Model<double>;
 using Loop = sim::ClosedLoop<Field>;                  // UKF navigation (the paper's)
-using LoopEkf = sim::ClosedLoop<Field, filter::Ekf>;  // Lie-group EKF baseline
+using LoopEkf = sim::ClosedLoop<Field, filter::Ekf>;    // Lie-group EKF baseline
+using LoopIekf = sim::ClosedLoop<Field, filter::Iekf>;  // invariant EKF baseline
 using Config = sim::ClosedLoopConfig<Field>;
 
 std::string key_name(const char* k) { return std::string("config['") + k + "']"; }
@@ -420,6 +422,11 @@ filter steps without the GIL and returns how many ran; results() returns the rec
   bind_loop<LoopEkf>(m, "ClosedLoopEkf", R"doc(
 The same closed loop with the Lie-group EKF (filter/ekf.hpp, analytic Jacobians) in place of the UKF: the
 baseline of issue 9. Same configuration, methods and results as ClosedLoop.
+)doc");
+  bind_loop<LoopIekf>(m, "ClosedLoopIekf", R"doc(
+The same closed loop with the invariant EKF (filter/iekf.hpp: left-invariant SE_2(3) error, invariant pose
+residual) in place of the UKF. Same configuration, methods and results as ClosedLoop; the recorded err,
+sigma and NEES are in the filter's error coordinates [Theta, rho, d_omega, nu], nu = J^-1 (R_hat^T R v - v_hat).
 )doc");
 }
 

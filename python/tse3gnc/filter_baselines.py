@@ -11,7 +11,13 @@
   dependence on attitude and position, gravity gradient included). ``update``: analytic H
   (blockdiag(I, R, I, I) for ``"pose"``, I for ``"se3_log"``, corrected for a bias), Joseph-form covariance.
   ``jacobians(u, dt)`` returns (F, H) at the current estimate.
-- ``BaselineUpdateResult``: the result of ``Ekf.update`` with the fields of ``tse3gnc.filter.UpdateResult``
+- ``Iekf(...)``: the invariant EKF, same constructor and methods. Its error is the left-invariant error of
+  the extended pose X = (R, r, u), u = R v (SE_2(3)), with the angular velocity Euclidean:
+  [Theta, rho, d_omega, nu] with phi(x, xi) = X exp([Theta, rho, nu]); ``P``, ``nees`` and ``jacobians``
+  are in these coordinates. The position residual of the pose measurement is rotated into the predicted body
+  frame (a left-invariant observation: H = [I 0] on the pose rows without a bias). Where the model is not
+  group affine (gravity, Euler's equation) its transition still depends on the estimate.
+- ``BaselineUpdateResult``: the result of ``Ekf.update`` and ``Iekf.update`` with the fields of ``tse3gnc.filter.UpdateResult``
   (``status``, ``nis``, ``residual``, ``gated``).
 
 Arguments are validated in C++ (TypeError/ValueError naming the argument); the steps never raise.
@@ -19,6 +25,6 @@ Arguments are validated in C++ (TypeError/ValueError naming the argument); the s
 
 from __future__ import annotations
 
-from ._core.filter import BaselineUpdateResult, Ekf
+from ._core.filter import BaselineUpdateResult, Ekf, Iekf
 
-__all__ = ["BaselineUpdateResult", "Ekf"]
+__all__ = ["BaselineUpdateResult", "Ekf", "Iekf"]

@@ -17,7 +17,9 @@ class BaselineUpdateResult:
     def gated(self) -> bool: ...
     def __getitem__(self, key: str) -> Any: ...
 
-class Ekf:
+class _Baseline:
+    """The constructor and methods shared by Ekf and Iekf (not a runtime class)."""
+
     def __init__(
         self,
         body: Any,
@@ -54,3 +56,9 @@ class Ekf:
     def substeps(self) -> int: ...
     @property
     def gate(self) -> float | None: ...
+
+class Ekf(_Baseline):
+    """The Lie-group EKF; P in the coordinates [Theta, rho, omega, v]."""
+
+class Iekf(_Baseline):
+    """The invariant EKF; P, nees and jacobians in the coordinates [Theta, rho, d_omega, nu]."""

@@ -14,6 +14,9 @@ from .scenario import Scenario
 __all__ = ["run", "sim_config", "rotation_from_rotvec", "rotation_from_euler_xyz"]
 
 
+#: The navigation filters of the closed loop and their C++ loop classes (tse3gnc._core.sim).
+FILTERS = {"ukf": "ClosedLoop", "ekf": "ClosedLoopEkf", "iekf": "ClosedLoopIekf"}
+
 def rotation_from_rotvec(theta: np.ndarray) -> np.ndarray:
     """R = exp(Theta^) (Eq. 8), Theta = angle * axis (Eq. 5)."""
     theta = np.asarray(theta, dtype=float)
@@ -211,8 +214,8 @@ def run(
 
     nav: "ukf" (the filter estimates the state the controller uses) or "truth" (the controller sees the
     true state, to separate control from estimation); None takes the scenario's [filter] nav.
-    filter: "ukf" (the paper's UKF on TSE(3)) or "ekf" (the Lie-group EKF baseline); None takes the
-    scenario's [filter] type.
+    filter: "ukf" (the paper's UKF on TSE(3)), "ekf" (the Lie-group EKF baseline) or "iekf" (the invariant
+    EKF baseline); None takes the scenario's [filter] type.
     """
     if isinstance(scenario, str):
         scenario = Scenario.load(scenario)
@@ -220,10 +223,10 @@ def run(
         raise ValueError(f"argument 'nav' must be 'ukf' or 'truth', got {nav!r}")
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"argument 'seed' must be a non-negative integer, got {seed!r}")
-    if filter is not None and filter not in ("ukf", "ekf"):
-        raise ValueError(f"argument 'filter' must be 'ukf' or 'ekf', got {filter!r}")
+    if filter is not None and filter not in FILTERS:
+        raise ValueError(f"argument 'filter' must be one of {', '.join(FILTERS)}, got {filter!r}")
     cfg = sim_config(scenario, seed=int(seed), nav=nav, filter=filter)
-    loop = (_core.sim.ClosedLoopEkf if cfg["filter"] == "ekf" else _core.sim.ClosedLoop)(cfg)
+    loop = getattr(_core.sim, FILTERS[cfg["filter"]])(cfg)
     total = loop.steps_total
     if progress and total > 0:
         from tqdm import tqdm

@@ -173,7 +173,7 @@ _SCHEMA: dict[str, list[_Key]] = {
     ],
     "filter": [
         _Key("nav", "str", required=False, default="ukf", choices=("ukf", "truth")),
-        _Key("type", "str", required=False, default="ukf", choices=("ukf", "ekf")),
+        _Key("type", "str", required=False, default="ukf", choices=("ukf", "ekf", "iekf")),
         _Key("alpha", "float", required=False, default=1e-3, check=_alpha, expect="in [1e-6, 1]"),
         _Key("method", "str", required=False, default="rkmk4", choices=("rkmk4", "lgvi")),
         _Key("substeps", "int", required=False, default=1, check=lambda x: x >= 1, expect=">= 1"),

@@ -1,12 +1,14 @@
-"""tse3gnc.filter_baselines: the Lie-group EKF from Python. Same interface and propagation as the Ukf, the
+"""tse3gnc.filter_baselines: the Lie-group EKF and the invariant EKF from Python. Same interface and propagation as the Ukf, the
 Jacobians against central differences computed here with numpy (an independent lift/retraction), the EKF
 against the UKF when the problem is linear enough, argument validation, and a small Monte Carlo NEES check
-(the 100-run consistency test runs in C++, tests/cpp/test_ekf.cpp)."""
+(the 100-run consistency tests run in C++, tests/cpp/test_ekf.cpp and test_iekf.cpp). The invariant EKF's
+Jacobians are checked against differences through an SE_2(3) retraction built here from scipy's expm."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.linalg import expm, logm
 from scipy.spatial.transform import Rotation
 
 from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
@@ -141,18 +143,19 @@ def test_matches_ukf_when_linear():
         np.testing.assert_allclose(lift(u.state, e.state) * np.sqrt(1 / np.diag(u.P)), 0, atol=1e-4)
 
 
-def test_argument_validation_names_the_argument():
+@pytest.mark.parametrize("cls", [filter_baselines.Ekf, filter_baselines.Iekf])
+def test_argument_validation_names_the_argument(cls):
     with pytest.raises(ValueError, match="P0"):
-        filter_baselines.Ekf(**args(P0=-P0))
+        cls(**args(P0=-P0))
     with pytest.raises(ValueError, match="measurement"):
-        filter_baselines.Ekf(**args(measurement="gps"))
+        cls(**args(measurement="gps"))
     with pytest.raises(ValueError, match="substeps"):
-        filter_baselines.Ekf(**args(substeps=0))
+        cls(**args(substeps=0))
     with pytest.raises(ValueError, match="alpha"):
-        filter_baselines.Ekf(**args(alpha=2.0))
+        cls(**args(alpha=2.0))
     with pytest.raises(TypeError, match="x0"):
-        filter_baselines.Ekf(**args(x0=np.zeros(3)))
-    f = filter_baselines.Ekf(**args(gate=30.0))
+        cls(**args(x0=np.zeros(3)))
+    f = cls(**args(gate=30.0))
     assert f.gate == 30.0
     with pytest.raises(ValueError, match="dt"):
         f.predict(np.zeros(6), -1.0)
@@ -174,6 +177,113 @@ def test_small_monte_carlo_nees():
     for _ in range(runs):
         xt = retract(x0(), Lp * rng.normal(size=12))
         f = filter_baselines.Ekf(**args())
+        for i in range(steps):
+            tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
+            xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
+            assert f.predict(np.zeros(6), 0.1) == "ok"
+            f.update(filter.measure(xt, "pose", noise=Lr * rng.normal(size=12)))
+            nees[i] += f.nees(xt) / runs
+    lo, hi = filter.chi2_interval(12, runs)
+    assert lo < nees.mean() < hi
+
+
+def extended(x):
+    """The extended pose X = [[R, r, R v], [0, 1, 0], [0, 0, 1]] (5 x 5)."""
+    R, r, _, v = x
+    X = np.eye(5)
+    X[:3, :3], X[:3, 3], X[:3, 4] = R, r, R @ v
+    return X
+
+
+def se23_retract(x, xi):
+    """X exp(xi^) with scipy's expm of the 5 x 5 algebra element; omega additive."""
+    A = np.zeros((5, 5))
+    th = xi[:3]
+    A[:3, :3] = [[0, -th[2], th[1]], [th[2], 0, -th[0]], [-th[1], th[0], 0]]
+    A[:3, 3], A[:3, 4] = xi[3:6], xi[9:12]
+    Y = extended(x) @ expm(A)
+    R = Y[:3, :3]
+    return (R, Y[:3, 3], x[2] + xi[6:9], R.T @ Y[:3, 4])
+
+
+def se23_lift(xh, x):
+    L = np.real(logm(np.linalg.solve(extended(xh), extended(x))))
+    return np.concatenate([[L[2, 1], L[0, 2], L[1, 0]], L[:3, 3], x[2] - xh[2], L[:3, 4]])
+
+
+def ekf_to_invariant(v):
+    """T = I but the (nu, Theta) block -v^: xi_inv = T xi_ekf to first order."""
+    T = np.eye(12)
+    T[9:12, 0:3] = -np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return T
+
+
+def test_iekf_interface_state_and_propagation_match_the_ekf():
+    T0 = ekf_to_invariant(x0()[3])
+    e = filter_baselines.Ekf(**args())
+    i = filter_baselines.Iekf(**args(P0=T0 @ np.diag(P0) @ T0.T))
+    assert (i.measurement, i.method, i.substeps, i.gate) == (e.measurement, e.method, e.substeps, e.gate)
+    wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
+    for _ in range(3):
+        assert i.predict(wrench, 0.1) == e.predict(wrench, 0.1) == "ok"
+    for a, b in zip(i.state, e.state, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-14, atol=1e-12)
+    # P is in other coordinates: T P_ekf T^T (equal to first order; P is not small here).
+    T = ekf_to_invariant(e.state[3])
+    d = 1 / np.sqrt(np.diag(i.P))
+    assert np.abs(d[:, None] * (i.P - T @ e.P @ T.T) * d[None, :]).max() < 1e-3
+    res = i.update(filter.measure(x0(), "pose"))
+    assert res.status == "ok" and res.nis > 0
+    np.linalg.cholesky(i.P)
+
+
+@pytest.mark.parametrize("measurement", ["pose", "se3_log"])
+def test_iekf_jacobians_against_central_differences(measurement):
+    f = filter_baselines.Iekf(**args(measurement=measurement))
+    u = np.array([0.01, -0.02, 0.005, 0.3, -0.1, 0.2])
+    F, H = f.jacobians(u, 0.1)
+    x = tuple(np.asarray(c) for c in f.state)
+    eps = np.repeat([1e-5, 1e-2, 1e-6, 1e-5], 3)
+    scale = np.repeat([0.05, 20.0, 0.02, 0.1], 3)
+
+    def prop(xx):
+        tr = dynamics.propagate(body(), bennu(), SPIN, *xx, 0.1, 1, method="rkmk4", wrench=u)
+        return (tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1])
+
+    def inv_residual(z, z0):
+        r = filter.residual(z, z0, measurement)
+        if measurement == "pose":  # the position residual in the predicted body frame
+            r[3:6] = Rotation.from_rotvec(z0[:3]).as_matrix().T @ r[3:6]
+        return r
+
+    xp = prop(x)
+    z0 = f.measure(x)
+    Ffd, Hfd = np.empty((12, 12)), np.empty((12, 12))
+    for k in range(12):
+        d = np.zeros(12)
+        d[k] = eps[k]
+        a, b = se23_retract(x, d), se23_retract(x, -d)
+        Ffd[:, k] = (se23_lift(xp, prop(a)) - se23_lift(xp, prop(b))) / (2 * eps[k])
+        Hfd[:, k] = (inv_residual(f.measure(a), z0) - inv_residual(f.measure(b), z0)) / (2 * eps[k])
+
+    def rel(A, B):
+        Ds = np.diag(1 / scale) @ (A - B) @ np.diag(scale)
+        return np.abs(Ds).max() / np.abs(np.diag(1 / scale) @ B @ np.diag(scale)).max()
+
+    assert rel(F, Ffd) < 2e-5
+    assert rel(H, Hfd) < 1e-7
+    if measurement == "pose":  # a left-invariant observation: the pose rows are [I 0]
+        np.testing.assert_allclose(H[:6], np.eye(12)[:6], atol=1e-15)
+
+
+def test_iekf_small_monte_carlo_nees_in_its_own_coordinates():
+    rng = np.random.default_rng(9)
+    runs, steps = 20, 100
+    nees = np.zeros(steps)
+    Lq, Lr, Lp = (np.sqrt(c) for c in (Q, RN, P0))
+    for _ in range(runs):
+        xt = se23_retract(x0(), Lp * rng.normal(size=12))
+        f = filter_baselines.Iekf(**args())
         for i in range(steps):
             tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
             xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))

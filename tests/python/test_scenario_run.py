@@ -181,10 +181,11 @@ def test_binding_config_errors_name_the_key():
         tse3gnc._core.sim.ClosedLoop(cfg)
 
 
-def test_ekf_baseline_runs_the_same_loop_consistently():
+@pytest.mark.parametrize("baseline", ["ekf", "iekf"])
+def test_baseline_filters_run_the_same_loop_consistently(baseline):
     s = short("bennu_clear", 40.0)
-    u, e = run(s, seed=5), run(s, seed=5, filter="ekf")
-    assert e.summary["filter"] == "ekf" and u.summary["filter"] == "ukf"
+    u, e = run(s, seed=5), run(s, seed=5, filter=baseline)
+    assert e.summary["filter"] == baseline and u.summary["filter"] == "ukf"
     # Same truth start, same sensors: both filters consistent, estimates close to each other.
     np.testing.assert_array_equal(u.data["meas"][0], e.data["meas"][0])
     assert 10.0 < e.summary["mean_nis"] < 14.0

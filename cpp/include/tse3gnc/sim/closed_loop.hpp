@@ -175,10 +175,11 @@ class ClosedLoop {
       ukf_.set_gate(filter::chi2_quantile(cfg.gate_probability, 12.0));
     // Noise square roots, once.
     LQ_ = cfg.Q_sigma.asDiagonal();
-    // The initial estimate is drawn from N(x0, P0) with the run's seed.
+    // The initial estimate is drawn from N(x0, P0) with the run's seed, through the filter's own retraction
+    // (P0 is a covariance in its error coordinates).
     x_ = cfg.x0;
     const Vec12<double> d0 = cfg.P0_sigma.cwiseProduct(rng_.normal_vector<12>());
-    ukf_.reset(filter::tse3_retract<double>(cfg.x0, d0), diag_sq(cfg.P0_sigma), 0.0);
+    ukf_.reset(ukf_.model().retract(cfg.x0, d0), diag_sq(cfg.P0_sigma), 0.0);
     last_meas_ = filter::measure<double>(cfg.measurement, cfg.x0);
   }
 
@@ -323,7 +324,8 @@ class ClosedLoop {
     if (!u_.allFinite()) u_.setZero();  // never command NaN; the record shows the state that caused it
 
     const Mat12<double>& P = ukf_.covariance();
-    const Vec12<double> e = filter::tse3_lift<double>(xh, x_);
+    // The error in the filter's own coordinates (its model's phi^-1), which its P describes.
+    const Vec12<double> e = ukf_.model().lift(xh, x_);
     Eigen::LLT<Mat12<double>> llt(P);
     rec_.t[i] = t;
     put_state(rec_.true_state, i, x_);
