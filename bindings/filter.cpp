@@ -74,7 +74,9 @@ void bind_filter(pybind11::module_ m) {
       .def_readonly("status", &PyResult::status,
                     "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
                     "'rejected' or 'non_finite_input' (state and P unchanged)")
-      .def_readonly("nis", &PyResult::nis, "normalized innovation squared r^T P_zz^-1 r")
+      .def_readonly(
+          "nis", &PyResult::nis,
+          "normalized innovation squared r^T P_zz^-1 r (also when gated; NaN if rejected before it)")
       .def_readonly("residual", &PyResult::residual, "innovation r = z (-) z_hat, shape (12,)")
       .def_property_readonly("gated", [](const PyResult& r) { return r.status == "gated"; })
       .def("__getitem__",

@@ -49,8 +49,8 @@ Model make_model(py::handle body, py::handle field, double spin_rate, const std:
 
 template <class F>
 F make_baseline(py::handle body, py::handle field, double spin_rate, py::handle Q, py::handle R,
-                   py::handle x0, py::handle P0, const std::string& measurement, py::handle alpha,
-                   const std::string& method, int substeps, py::handle gate, py::handle bias, double t0) {
+                py::handle x0, py::handle P0, const std::string& measurement, py::handle alpha,
+                const std::string& method, int substeps, py::handle gate, py::handle bias, double t0) {
   const Model m = make_model(body, field, spin_rate, measurement, method, substeps, bias);
   // alpha (the UKF's sigma spread) is validated like the Ukf's and otherwise unused.
   Array a = to_array(alpha, "alpha");
@@ -147,12 +147,15 @@ void bind_jacobians(Cls& c) {
 }  // namespace
 
 void bind_filter_baselines(pybind11::module_ m) {
-  py::class_<PyResult>(m, "BaselineUpdateResult",
-                       "Result of Ekf.update and Iekf.update: status, NIS and the innovation (the fields of UpdateResult).")
+  py::class_<PyResult>(
+      m, "BaselineUpdateResult",
+      "Result of Ekf.update and Iekf.update: status, NIS and the innovation (the fields of UpdateResult).")
       .def_readonly("status", &PyResult::status,
                     "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
                     "'rejected' or 'non_finite_input' (state and P unchanged)")
-      .def_readonly("nis", &PyResult::nis, "normalized innovation squared r^T (H P H^T + R)^-1 r")
+      .def_readonly(
+          "nis", &PyResult::nis,
+          "normalized innovation squared r^T (H P H^T + R)^-1 r (also when gated; NaN if rejected before it)")
       .def_readonly("residual", &PyResult::residual, "innovation r = z (-) h(x_hat), shape (12,)")
       .def_property_readonly("gated", [](const PyResult& r) { return r.status == "gated"; })
       .def("__getitem__",
@@ -177,8 +180,8 @@ the gravity wrench's dependence on attitude and position including the gravity g
 analytic H (blockdiag(I, R, I, I) for 'pose', I for 'se3_log', corrected for a bias) and Joseph-form P.
 `alpha` is accepted for interchangeability with Ukf and ignored. `gate`: NIS threshold; None disables.
 )doc");
-  ekf.def(py::init(&make_baseline<EkfFilter>), py::arg("body"), py::arg("field"), py::arg("spin_rate"), py::arg("Q"),
-          py::arg("R"), py::arg("x0"), py::arg("P0"), py::arg("measurement") = "pose",
+  ekf.def(py::init(&make_baseline<EkfFilter>), py::arg("body"), py::arg("field"), py::arg("spin_rate"),
+          py::arg("Q"), py::arg("R"), py::arg("x0"), py::arg("P0"), py::arg("measurement") = "pose",
           py::arg("alpha") = 1e-3, py::arg("method") = "rkmk4", py::arg("substeps") = 1,
           py::arg("gate") = py::none(), py::arg("bias") = py::none(), py::arg("t0") = 0.0);
   bind_common<EkfFilter>(ekf);

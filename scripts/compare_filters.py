@@ -1,10 +1,11 @@
-"""Monte Carlo comparison of the UKF and the Lie-group EKF on the same TSE(3) model (issue 9, item 4).
+"""Monte Carlo comparison of the UKF, the Lie-group EKF and the invariant EKF on one TSE(3) model (issue 9).
 
 Bennu-like case: the paper's Table 2 tumbling start (2.8 rad/s at ~2.3 km), Bennu's degree-2 field spinning
 with the body, 10 Hz pose measurements. Truth: tse3gnc.dynamics.propagate (RKMK4, 4 substeps per 0.1 s)
 followed by process noise g exp(eta_g^), V + eta_V with eta ~ N(0, Q), the filters' own noise model, so
 that NEES consistency is meaningful; the initial truth is drawn from N(x_hat0, P0). Both filters see the
-same truth and measurements in every run. Three cases:
+same truth and measurements in every run; the invariant EKF gets the same P0 in its own coordinates
+(T P0 T^T, filter/iekf.hpp) and its NEES is taken in them. Cases:
   - gentle: Q [1e-3 rad, 0.1 m, 1e-3 rad/s, 1e-2 m/s] per step, R [0.02 rad, 5 m, 0.01 rad/s, 0.05 m/s],
     P0 [0.05 rad, 20 m, 0.02 rad/s, 0.1 m/s] (as in the C++ consistency tests);
   - large: R = P0 = Table 2's sensor sigmas for attitude, position and rate [28.65 deg, 100 m, 11.5 deg/s]
@@ -12,6 +13,16 @@ same truth and measurements in every run. Three cases:
     0.1 s step) cannot be put in the truth: such a velocity walk takes it into the body or away within
     seconds (its scenario keeps the truth noise-free).
   - large_1Hz: as large, with a measurement every 10th step (1 Hz), so errors grow between updates.
+  - fast_1Hz: as large_1Hz with the spacecraft moving at 3 m/s (a flyby) instead of ~5 cm/s: there the
+    EKF's body-velocity error and the invariant error nu = dv - v^ Theta differ by ~|v| |Theta|.
+  - fast_1Hz_inertial: as fast_1Hz with the initial error drawn in the invariant coordinates (the
+    velocity uncertainty independent of the attitude in the inertial frame, as from ground tracking)
+    instead of the EKF's (independent in the body frame); the UKF and EKF then get T^-1 P0 T^-T.
+  - fast_1Hz_no_vel: as fast_1Hz with no usable velocity sensor (sigma 100 m/s): the velocity is then
+    inferred from the position track, in the inertial frame, where the invariant error lives;
+    fast_1Hz_no_vel_inertial: the same with the initial error drawn in the invariant coordinates.
+With large errors the choice matters at second order (Theta x dv with 28 deg and 1 m/s is ~0.5 m/s), and
+each filter is favoured when the initial error is Gaussian in its own coordinates.
 Reported per filter: time-averaged run-averaged NEES (12 dof) with its 95 % interval, the fraction of steps
 whose run-averaged NEES lies inside it, the RMS errors (attitude, position, rate, velocity) over the second
 half of the run, and the Python-side wall time per predict + update.
@@ -28,6 +39,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.linalg import expm
 from scipy.spatial.transform import Rotation
 
 from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
@@ -42,6 +54,7 @@ FILTERS = {
     "UKF (alpha 1e-3)": lambda *a: filter.Ukf(*a, alpha=1e-3),
     "UKF (alpha 1)": lambda *a: filter.Ukf(*a, alpha=1.0),
     "EKF": filter_baselines.Ekf,
+    "IEKF": filter_baselines.Iekf,
 }
 
 
@@ -66,13 +79,45 @@ CASES = {
         P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
         every=10,
     ),
+    "fast_1Hz": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        every=10,
+        speed=3.0,
+    ),
+    "fast_1Hz_inertial": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        every=10,
+        speed=3.0,
+        draw="invariant",
+    ),
+    "fast_1Hz_no_vel": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 100.0),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        every=10,
+        speed=3.0,
+    ),
+    "fast_1Hz_no_vel_inertial": dict(
+        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 100.0),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        every=10,
+        speed=3.0,
+        draw="invariant",
+    ),
 }
 
 
-def x0() -> tuple[np.ndarray, ...]:
+def x0(speed: float | None = None) -> tuple[np.ndarray, ...]:
+    """Table 2's start; speed (m/s) rescales the velocity (None: the circular speed's scale, ~5 cm/s)."""
     R = Rotation.from_rotvec(np.radians([-30.0, -25.0, 18.0])).as_matrix()
     r = np.array([1600.0, -1300.0, -1000.0])
-    v = R.T @ (np.sqrt(MU / np.linalg.norm(r)) * np.array([0.3, 1.0, 0.1]))
+    d = np.array([0.3, 1.0, 0.1])
+    v = R.T @ (np.sqrt(MU / np.linalg.norm(r)) * d if speed is None else speed * d / np.linalg.norm(d))
     return (R, r, np.radians([115.0, 60.0, 96.0]), v)
 
 
@@ -88,6 +133,24 @@ def lift(xh: tuple[np.ndarray, ...], x: tuple[np.ndarray, ...]) -> np.ndarray:
     return np.concatenate([lie.se3_log(T), x[2] - xh[2], x[3] - xh[3]])
 
 
+def se23_retract(x: tuple[np.ndarray, ...], xi: np.ndarray) -> tuple[np.ndarray, ...]:
+    """X exp(xi^) on the extended pose X = (R, r, R v) (filter/iekf.hpp), by the 5 x 5 matrix exponential."""
+    A = np.zeros((5, 5))
+    A[:3, :3] = lie.hat(xi[:3])
+    A[:3, 3], A[:3, 4] = xi[3:6], xi[9:12]
+    X = np.eye(5)
+    X[:3, :3], X[:3, 3], X[:3, 4] = x[0], x[1], x[0] @ x[3]
+    Y = X @ expm(A)
+    return (Y[:3, :3], Y[:3, 3], x[2] + xi[6:9], Y[:3, :3].T @ Y[:3, 4])
+
+
+def ekf_to_invariant(v: np.ndarray) -> np.ndarray:
+    """T(x_hat): the invariant error is T times the EKF error to first order (filter/iekf.hpp)."""
+    T = np.eye(12)
+    T[9:12, 0:3] = -lie.hat(v)
+    return T
+
+
 def run_case(
     case: dict[str, np.ndarray], runs: int, steps: int, seed: int
 ) -> dict[str, dict[str, np.ndarray]]:
@@ -99,9 +162,18 @@ def run_case(
     out = {
         n: dict(nees=np.zeros((runs, steps)), err=np.zeros((runs, steps, 4)), cost=[], bad=0) for n in FILTERS
     }
+    xh0 = x0(case.get("speed"))  # type: ignore[arg-type]
+    invariant_draw = case.get("draw") == "invariant"
+    T0 = ekf_to_invariant(xh0[3])
+    if invariant_draw:  # P0 is diagonal in the invariant coordinates; the others get T^-1 P0 T^-T
+        Ti = np.linalg.inv(T0)
+        P0 = {n: case["P0"] if n == "IEKF" else Ti @ np.diag(case["P0"]) @ Ti.T for n in FILTERS}
+    else:
+        P0 = {n: T0 @ np.diag(case["P0"]) @ T0.T if n == "IEKF" else case["P0"] for n in FILTERS}
     for k in range(runs):
-        xt = retract(x0(), Lp * rng.normal(size=12))
-        fs = {n: cls(body, field, SPIN, case["Q"], case["R"], x0(), case["P0"]) for n, cls in FILTERS.items()}
+        d0 = Lp * rng.normal(size=12)
+        xt = se23_retract(xh0, d0) if invariant_draw else retract(xh0, d0)
+        fs = {n: cls(body, field, SPIN, case["Q"], case["R"], xh0, P0[n]) for n, cls in FILTERS.items()}
         for i in range(steps):
             tr = dynamics.propagate(body, field, SPIN, *xt, DT, 1, method="rkmk4", substeps=4, t0=i * DT)
             xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
@@ -154,19 +226,21 @@ def main() -> None:
     table = "\n".join(rows)
     print(table)
     a.out.mkdir(parents=True, exist_ok=True)
-    (a.out / "filter_comparison.md").write_text(
-        "# UKF vs Lie-group EKF on the TSE(3) model\n\n"
+    md = a.out / "filter_comparison.md"
+    # The hand-written findings (from "## Findings" on) survive a rerun; the measured part is regenerated.
+    findings = ""
+    if md.exists() and "\n## Findings" in md.read_text():
+        findings = "\n## Findings" + md.read_text().split("\n## Findings", 1)[1]
+    md.write_text(
+        "# UKF, Lie-group EKF and invariant EKF on the TSE(3) model\n\n"
         f"`scripts/compare_filters.py --runs {a.runs} --duration {a.duration:g}` (seed {a.seed}): Bennu"
-        " degree-2, Table 2 tumbling start, 10 Hz steps, pose measurements at 10 Hz (1 Hz: large_1Hz),"
-        " truth process noise = Q. NEES 12 dof,"
+        " degree-2, Table 2 tumbling start (fast_*: moving at 3 m/s), 10 Hz steps, pose measurements at"
+        " 10 Hz (1 Hz: the _1Hz cases), truth process noise = Q. NEES 12 dof,"
         f" run-averaged; 95 % interval for the average of {a.runs} runs [{lo:.2f}, {hi:.2f}]. RMS errors over"
-        " the second half of the run. Cost: median Python wall time per step (predict, plus update when"
-        " there is a measurement; binding overhead included; C++ cost: cpp/bench/bench_ekf.cpp).\n\n"
-        + table
-        + "\n\nWith alpha = 1e-3 the UKF's sigma points sit at alpha sqrt(12) ~ 3.5e-3 sigma: it is then a"
-        " central-difference linearization of the same model, which the EKF's analytic Jacobians reproduce"
-        " (tests/cpp/test_ekf.cpp: covariances equal to ~5e-5). With full-state pose measurements on the"
-        " group the problem is close to linear in these error coordinates, so the spread matters little.\n"
+        " the second half of the run, in common coordinates (the EKF's: attitude, position, rate, body"
+        " velocity); each filter's NEES in its own. Cost: median Python wall time per step (predict, plus"
+        " update when there is a measurement; binding overhead included; C++ cost: cpp/bench/bench_ekf.cpp)."
+        " The cases are described in the script's docstring.\n\n" + table + "\n" + findings
     )
 
     import matplotlib
@@ -188,8 +262,8 @@ def main() -> None:
             ax[row, c].set_xlabel("t (s)")
             ax[row, c].legend()
             ax[row, c].grid(True, which="both", alpha=0.3)
-    fig.suptitle(f"UKF vs EKF on TSE(3), Bennu tumble, {a.runs} runs, truth noise = Q")
-    fig.tight_layout()
+    fig.suptitle(f"UKF, EKF and IEKF on TSE(3), Bennu tumble, {a.runs} runs, truth noise = Q")
+    fig.tight_layout(rect=(0, 0, 1, 0.985))  # room for the title
     fig.savefig(a.out / "filter_comparison.png", dpi=100)
     print(f"wrote {a.out / 'filter_comparison.md'} and {a.out / 'filter_comparison.png'}")
 

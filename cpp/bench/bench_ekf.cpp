@@ -1,8 +1,8 @@
-// Microseconds per predict + update of the Lie-group EKF against the UKF on the same TSE(3) model (Bennu's
-// degree-2 field, the Table 2 tumbling state, 0.1 s steps, pose measurements; rkmk4 with 1 substep, the
-// default). Also the predict and the update of each on their own. Prints
-//   BENCH ekf_<what> <us> us,  BENCH ukf_<what> <us> us  (what = step, predict, update; _cpu: thread CPU
-//   time)
+// Microseconds per predict + update of the Lie-group EKF and the invariant EKF against the UKF on the same
+// TSE(3) model (Bennu's degree-2 field, the Table 2 tumbling state, 0.1 s steps, pose measurements; rkmk4
+// with 1 substep, the default). Also the predict and the update of each on their own. Prints
+//   BENCH ekf_<what> <us> us,  BENCH iekf_<what> <us> us,  BENCH ukf_<what> <us> us  (what = step, predict,
+//   update; _cpu: thread CPU time)
 // GCC 12 with -march=native (AVX-512) reports a false maybe-uninitialized inside Eigen's 12x12 kernels.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -16,6 +16,7 @@
 #include "bench.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/filter/ekf.hpp"
+#include "tse3gnc/filter/iekf.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
 #include "tse3gnc/filter/ukf.hpp"
 
@@ -106,6 +107,7 @@ int main() {
     z[i] = filter::measure(m.measurement, x);
   }
   run<filter::Ekf<Model>>("ekf", m, z);
+  run<filter::Iekf<Model>>("iekf", m, z);
   run<filter::Ukf<Model>>("ukf", m, z);
   return 0;
 }

@@ -129,7 +129,10 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--nav", choices=("ukf", "truth"), default=None)
     r.add_argument(
-        "--filter", choices=("ukf", "ekf", "iekf"), default=None, help="navigation filter (default: scenario's)"
+        "--filter",
+        choices=("ukf", "ekf", "iekf"),
+        default=None,
+        help="navigation filter (default: the scenario's)",
     )
     r.add_argument("--no-figures", action="store_true")
     r.add_argument("--quiet", action="store_true")

@@ -17,8 +17,8 @@
   are in these coordinates. The position residual of the pose measurement is rotated into the predicted body
   frame (a left-invariant observation: H = [I 0] on the pose rows without a bias). Where the model is not
   group affine (gravity, Euler's equation) its transition still depends on the estimate.
-- ``BaselineUpdateResult``: the result of ``Ekf.update`` and ``Iekf.update`` with the fields of ``tse3gnc.filter.UpdateResult``
-  (``status``, ``nis``, ``residual``, ``gated``).
+- ``BaselineUpdateResult``: the result of ``Ekf.update`` and ``Iekf.update`` with the fields of
+  ``tse3gnc.filter.UpdateResult`` (``status``, ``nis``, ``residual``, ``gated``).
 
 Arguments are validated in C++ (TypeError/ValueError naming the argument); the steps never raise.
 """

@@ -17,6 +17,7 @@ __all__ = ["run", "sim_config", "rotation_from_rotvec", "rotation_from_euler_xyz
 #: The navigation filters of the closed loop and their C++ loop classes (tse3gnc._core.sim).
 FILTERS = {"ukf": "ClosedLoop", "ekf": "ClosedLoopEkf", "iekf": "ClosedLoopIekf"}
 
+
 def rotation_from_rotvec(theta: np.ndarray) -> np.ndarray:
     """R = exp(Theta^) (Eq. 8), Theta = angle * axis (Eq. 5)."""
     theta = np.asarray(theta, dtype=float)

@@ -248,7 +248,9 @@ TEST(Iekf, StatusesAndNoHeapAllocation) {
   Iekf f(m, bennu_x0(), diag_var(0.05, 20, 0.02, 0.1), diag_var(1e-3, 0.1, 1e-3, 1e-2),
          diag_var(0.02, 5, 0.01, 0.05));
   EXPECT_EQ(f.predict(Vec6<double>::Zero(), -1.0), Status::invalid_argument);
-  EXPECT_EQ(f.update(Vec12<double>::Constant(NAN)).status, Status::non_finite_input);
+  const auto bad = f.update(Vec12<double>::Constant(NAN));
+  EXPECT_EQ(bad.status, Status::non_finite_input);
+  EXPECT_TRUE(std::isnan(bad.nis));  // not evaluated: NaN, never a plausible 0
   f.set_gate(filter::chi2_quantile(1 - 1e-4, 12));
   Vec12<double> z = m.predict_measurement(bennu_x0());
   z(4) += 50 * std::sqrt(f.covariance()(4, 4) + 25);

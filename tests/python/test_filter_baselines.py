@@ -1,8 +1,9 @@
-"""tse3gnc.filter_baselines: the Lie-group EKF and the invariant EKF from Python. Same interface and propagation as the Ukf, the
-Jacobians against central differences computed here with numpy (an independent lift/retraction), the EKF
-against the UKF when the problem is linear enough, argument validation, and a small Monte Carlo NEES check
-(the 100-run consistency tests run in C++, tests/cpp/test_ekf.cpp and test_iekf.cpp). The invariant EKF's
-Jacobians are checked against differences through an SE_2(3) retraction built here from scipy's expm."""
+"""tse3gnc.filter_baselines: the Lie-group EKF and the invariant EKF from Python. Same interface and
+propagation as the Ukf, the Jacobians against central differences computed here with numpy (an
+independent lift/retraction), the EKF against the UKF when the problem is linear enough, argument
+validation, and a small Monte Carlo NEES check (the 100-run consistency tests run in C++,
+tests/cpp/test_ekf.cpp and test_iekf.cpp). The invariant EKF's Jacobians are checked against differences
+through an SE_2(3) retraction built here from scipy's expm."""
 
 from __future__ import annotations
 

@@ -115,27 +115,41 @@ struct Tse3InvariantModel : Tse3Model<S, Field> {
   }
 };
 
+/// T A for T = ekf_to_invariant(v_hat): rows nu -= v_hat^ rows Theta (T is I but one 3x3 block).
+template <class S, int C>
+inline void apply_ekf_to_invariant_left(const Vec3<S>& v_hat, Eigen::Matrix<S, 12, C>& A) noexcept {
+  const Eigen::Matrix<S, 3, C> top = A.template topRows<3>();
+  A.template middleRows<3>(9).noalias() -= so3::hat<S>(v_hat) * top;
+}
+/// A T^-1 for T^-1 = invariant_to_ekf(v_hat): columns Theta += columns v * v_hat^.
+template <class S, int R>
+inline void apply_invariant_to_ekf_right(const Vec3<S>& v_hat, Eigen::Matrix<S, R, 12>& A) noexcept {
+  const Eigen::Matrix<S, R, 3> cols_v = A.template rightCols<3>();
+  A.template leftCols<3>().noalias() += cols_v * so3::hat<S>(v_hat);
+}
+
 /// F_inv = T(f(x)) F_ekf T(x)^-1 and G_inv = T(f(x)) (module header). Found by ADL from Ekf::predict; a
-/// better match than the Tse3Model overload.
+/// better match than the Tse3Model overload. T's one off-diagonal block is applied directly (3 x 12 work).
 template <class S, class Field>
 inline Status ekf_transition(const Tse3InvariantModel<S, Field>& m, const State<S>& x, const Vec6<S>& u, S t,
                              S dt, Mat12<S>& F, Mat12<S>& G) noexcept {
-  Mat12<S> Fe;
-  const Status st = tse3_transition<S, Field>(m, x, u, t, dt, Fe);
+  const Status st = tse3_transition<S, Field>(m, x, u, t, dt, F);
   if (st != Status::ok) return st;
   Status ps = Status::ok;
   const State<S> x_pred = m.propagate(x, u, Vec12<S>::Zero(), t, dt, ps);
   if (ps != Status::ok) return ps;
   G = ekf_to_invariant<S>(x_pred);
-  F = G * Fe * invariant_to_ekf<S>(x);
+  apply_ekf_to_invariant_left<S, 12>(x_pred.v, F);
+  apply_invariant_to_ekf_right<S, 12>(x.v, F);
   return F.allFinite() ? Status::ok : Status::rejected;
 }
 
 /// H_inv = B(h(x)) H_ekf T(x)^-1: constant (I) on the pose rows without a bias.
 template <class S, class Field>
 inline Mat12<S> ekf_measurement_jacobian(const Tse3InvariantModel<S, Field>& m, const State<S>& x) noexcept {
-  const Mat12<S> B = m.measurement_noise_map(m.predict_measurement(x));
-  return B * tse3_measurement_jacobian<S, Field>(m, x) * invariant_to_ekf<S>(x);
+  Mat12<S> H = m.measurement_noise_map(m.predict_measurement(x)) * tse3_measurement_jacobian<S, Field>(m, x);
+  apply_invariant_to_ekf_right<S, 12>(x.v, H);
+  return H;
 }
 
 template <class M>

@@ -61,7 +61,9 @@ struct SigmaWeights {
 template <class S, int M>
 struct UpdateResult {
   Status status = Status::ok;
-  S nis = S(0);  ///< r^T P_zz^-1 r (also for a gated measurement)
+  /// r^T P_zz^-1 r, also for a gated measurement; NaN when the measurement could not be evaluated
+  /// (non_finite_input, or rejected before the innovation covariance was factored).
+  S nis = std::numeric_limits<S>::quiet_NaN();
   Eigen::Matrix<S, M, 1> residual = Eigen::Matrix<S, M, 1>::Zero();  ///< innovation r = z (-) z_hat
 };
 
