@@ -76,6 +76,7 @@ def _cmd_mc(args: argparse.Namespace) -> int:
         seed=args.seed,
         nav=args.nav,
         progress=not args.quiet,
+        filter=args.filter,
     )
     print(json.dumps(summary, indent=2))
     return 0
@@ -147,6 +148,12 @@ def main(argv: list[str] | None = None) -> int:
     m.add_argument("--out", default=None, help="campaign folder (default mc_<scenario>)")
     m.add_argument("--seed", type=int, default=0, help="master seed")
     m.add_argument("--nav", choices=("ukf", "truth"), default=None)
+    m.add_argument(
+        "--filter",
+        choices=("ukf", "ekf", "iekf"),
+        default=None,
+        help="navigation filter (default: the scenario's)",
+    )
     m.add_argument("--quiet", action="store_true")
     m.set_defaults(fn=_cmd_mc)
 

@@ -193,9 +193,9 @@ def run_seed(seed: int, index: int) -> tuple[int, np.random.Generator]:
 def _closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
     """The C++ closed loop for one config, post-processed as run.run does."""
     from . import _core
-    from .run import _postprocess
+    from .run import FILTERS, _postprocess
 
-    loop = _core.sim.ClosedLoop(cfg)
+    loop = getattr(_core.sim, FILTERS[cfg["filter"]])(cfg)  # the scenario's [filter] type
     loop.advance(loop.steps_total)
     raw = loop.results()
     data = _postprocess(raw, cfg)
@@ -225,6 +225,7 @@ def simulate(scenario: Scenario, seed: int, index: int, nav: str | None = None) 
     data = _closed_loop(cfg)
     summary = summarize(data, scenario.name, sim_seed, nav)
     summary["run"] = int(index)
+    summary["filter"] = cfg["filter"]
     if "termination" in data:
         summary["termination"] = str(data["termination"])
     err = np.asarray(data["err"], dtype=float)
@@ -628,6 +629,7 @@ def montecarlo(
     batch: int | None = None,
     retries: int = 3,
     figures: bool = True,
+    filter: str | None = None,
 ) -> dict[str, Any]:
     """Run (or resume) a Monte Carlo campaign of `runs` dispersed closed-loop runs and return its summary.
 
@@ -636,10 +638,12 @@ def montecarlo(
       process without Dask (debugging, references). scheduler: address of an existing Dask scheduler instead.
     out: the campaign folder (default mc_<scenario>); finished runs already there are skipped.
     seed: master seed; run i uses SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's.
+    filter: "ukf", "ekf" or "iekf" in place of the scenario's [filter] type (it becomes part of the
+      scenario, so of the campaign's configuration hash).
     batch: runs per Dask task (default: guided, from 8 down to 1 at the end). retries: Dask retries of a task
       whose worker died or that raised.
 
-    The summary (also written to out/summary.json) has scenario, seed, nav, runs (finished runs),
+    The summary (also written to out/summary.json) has scenario, seed, nav, filter, runs (finished runs),
     converged_fraction (position within 5 % of its initial error and staying, in a run that completed),
     completed_fraction, collided_fraction, t_pos_5pct_s (quantiles 0.05, 0.5, 0.95 of the converged
     runs), mean_nees, mean_nis, nees/nis_band_fraction (share of samples whose across-run mean lies in
@@ -659,6 +663,12 @@ def montecarlo(
         raise ValueError(f"argument 'workers' must be a non-negative integer, got {workers!r}")
     if batch is not None and (not isinstance(batch, int) or batch < 1):
         raise ValueError(f"argument 'batch' must be a positive integer, got {batch!r}")
+    if filter is not None:
+        from .run import FILTERS
+
+        if filter not in FILTERS:
+            raise ValueError(f"argument 'filter' must be one of {', '.join(FILTERS)}, got {filter!r}")
+        scenario = scenario.with_overrides(filter={"type": filter})
     nav = _nav(scenario, nav)
     folder = Path(out) if out is not None else Path(f"mc_{scenario.name}")
     _check_or_create_manifest(folder, _manifest(scenario, int(seed), nav))
@@ -715,6 +725,7 @@ def montecarlo(
     new = len(pending) - len(failed)
     runs_s = clock["last"] - clock["ready"]
     summary.update(
+        filter=str(scenario.config["filter"]["type"]),
         runs_requested=int(runs),
         runs_new=new,
         workers=n_workers,

@@ -37,6 +37,7 @@ def montecarlo(
     batch: int | None = None,
     retries: int = 3,
     figures: bool = True,
+    filter: str | None = None,
 ) -> dict[str, Any]: ...
 def _run_batch(
     scenario: Scenario, seed: int, indices: Sequence[int], nav: str | None

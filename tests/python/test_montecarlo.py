@@ -251,6 +251,27 @@ def test_manifest_mismatch_is_a_clear_error(tmp_path):
         mc.montecarlo(s, runs=1, workers=1, scheduler="tcp://127.0.0.1:1", out=tmp_path / "x")
 
 
+@needs_sim
+def test_campaign_runs_the_chosen_filter(tmp_path):
+    # The campaign's loop is the scenario's [filter] type (or the filter argument), recorded per run; a
+    # folder made with one filter refuses runs of another (the type is part of the configuration hash).
+    s = _small(5.0)
+    base = mc.montecarlo(s, runs=2, workers=0, out=tmp_path / "u", seed=4, progress=False, figures=False)
+    inv = mc.montecarlo(
+        s, runs=2, workers=0, out=tmp_path / "i", seed=4, progress=False, figures=False, filter="iekf"
+    )
+    assert base["filter"] == "ukf" and inv["filter"] == "iekf"
+    ru, ri = _runs(tmp_path / "u"), _runs(tmp_path / "i")
+    assert {r["summary"]["filter"] for r in ri.values()} == {"iekf"}
+    # same seeds, same truth start: the measurements agree, the filters' NEES records do not
+    np.testing.assert_array_equal(ru[0]["pos_err"][:1], ri[0]["pos_err"][:1])
+    assert not np.array_equal(ru[0]["nees"], ri[0]["nees"])
+    with pytest.raises(mc.CampaignError, match=r"scenario configuration"):
+        mc.montecarlo(s, runs=2, workers=0, out=tmp_path / "u", seed=4, progress=False, filter="ekf")
+    with pytest.raises(ValueError, match="'filter'"):
+        mc.montecarlo(s, runs=1, workers=0, out=tmp_path / "x", filter="pf")
+
+
 _CHILD = textwrap.dedent(
     """
     import sys
