@@ -62,53 +62,27 @@ def variances(s_th: float, s_r: float, s_w: float, s_v: float) -> np.ndarray:
     return np.repeat(np.array([s_th, s_r, s_w, s_v]) ** 2, 3)
 
 
+Q_GENTLE = variances(1e-3, 0.1, 1e-3, 1e-2)
+
+
+def large(sigma_v_sensor: float = 1.0, **extra: object) -> dict[str, object]:
+    """Table 2's sensor sigmas for attitude, position and rate, 1 m/s initial velocity sigma; Q gentle."""
+    return dict(
+        Q=Q_GENTLE,
+        R=variances(np.radians(28.65), 100.0, np.radians(11.5), sigma_v_sensor),
+        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
+        **extra,
+    )
+
+
 CASES = {
-    "gentle": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(0.02, 5.0, 0.01, 0.05),
-        P0=variances(0.05, 20.0, 0.02, 0.1),
-    ),
-    "large": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-    ),
-    "large_1Hz": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        every=10,
-    ),
-    "fast_1Hz": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        every=10,
-        speed=3.0,
-    ),
-    "fast_1Hz_inertial": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        every=10,
-        speed=3.0,
-        draw="invariant",
-    ),
-    "fast_1Hz_no_vel": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 100.0),
-        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        every=10,
-        speed=3.0,
-    ),
-    "fast_1Hz_no_vel_inertial": dict(
-        Q=variances(1e-3, 0.1, 1e-3, 1e-2),
-        R=variances(np.radians(28.65), 100.0, np.radians(11.5), 100.0),
-        P0=variances(np.radians(28.65), 100.0, np.radians(11.5), 1.0),
-        every=10,
-        speed=3.0,
-        draw="invariant",
-    ),
+    "gentle": dict(Q=Q_GENTLE, R=variances(0.02, 5.0, 0.01, 0.05), P0=variances(0.05, 20.0, 0.02, 0.1)),
+    "large": large(),
+    "large_1Hz": large(every=10),
+    "fast_1Hz": large(every=10, speed=3.0),
+    "fast_1Hz_inertial": large(every=10, speed=3.0, draw="invariant"),
+    "fast_1Hz_no_vel": large(100.0, every=10, speed=3.0),
+    "fast_1Hz_no_vel_inertial": large(100.0, every=10, speed=3.0, draw="invariant"),
 }
 
 

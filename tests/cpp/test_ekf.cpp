@@ -208,19 +208,5 @@ TEST(Ekf, NoHeapAllocationInPredictAndUpdate) {
 }
 
 TEST(Ekf, MonteCarloConsistency) {
-  // The gentle noise of test_tse3_filter.cpp (per 0.1 s step): process [1e-3 rad, 0.1 m, 1e-3 rad/s,
-  // 1e-2 m/s], measurement [0.02 rad, 5 m, 0.01 rad/s, 0.05 m/s], initial [0.05 rad, 20 m, 0.02 rad/s, 0.1
-  // m/s].
-  const Mat12<double> Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2), Rn = diag_var(0.02, 5, 0.01, 0.05),
-                      P0 = diag_var(0.05, 20, 0.02, 0.1);
-  const Mc r = run_mc<Ekf>(100, 30, P0, Qn, Rn, 21);
-  std::printf(
-      "EKF MC (100 runs, 30 s): time-avg NEES %.3f, NIS %.3f, [95%% %.3f, %.3f], steps inside %.1f%%\n",
-      r.mean_nees, r.mean_nis, r.lo, r.hi, 100 * r.frac_inside);
-  EXPECT_GT(r.mean_nees, r.lo);
-  EXPECT_LT(r.mean_nees, r.hi);
-  EXPECT_GT(r.mean_nis, r.lo);
-  EXPECT_LT(r.mean_nis, r.hi);
-  EXPECT_GT(r.frac_inside, 0.8);
-  EXPECT_EQ(r.not_ok, 0);
+  expect_consistent_gentle<Ekf>("EKF");
 }

@@ -266,17 +266,6 @@ TEST(Iekf, StatusesAndNoHeapAllocation) {
 }
 
 TEST(Iekf, MonteCarloConsistency) {
-  // The EKF test's noise (test_ekf.cpp); the NEES in the invariant coordinates that P describes.
-  const Mat12<double> Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2), Rn = diag_var(0.02, 5, 0.01, 0.05),
-                      P0 = diag_var(0.05, 20, 0.02, 0.1);
-  const Mc r = run_mc<Iekf>(100, 30, P0, Qn, Rn, 21);
-  std::printf(
-      "IEKF MC (100 runs, 30 s): time-avg NEES %.3f, NIS %.3f, [95%% %.3f, %.3f], steps inside %.1f%%\n",
-      r.mean_nees, r.mean_nis, r.lo, r.hi, 100 * r.frac_inside);
-  EXPECT_GT(r.mean_nees, r.lo);
-  EXPECT_LT(r.mean_nees, r.hi);
-  EXPECT_GT(r.mean_nis, r.lo);
-  EXPECT_LT(r.mean_nis, r.hi);
-  EXPECT_GT(r.frac_inside, 0.8);
-  EXPECT_EQ(r.not_ok, 0);
+  // The NEES in the invariant coordinates that P describes (the truth drawn through the same retraction).
+  expect_consistent_gentle<Iekf>("IEKF");
 }

@@ -168,16 +168,17 @@ def test_argument_validation_names_the_argument(cls):
     assert res.status == "gated" and res.gated and res.nis > 30
 
 
-def test_small_monte_carlo_nees():
-    # 20 runs of 10 s with truth process noise = Q: run-averaged NEES within a generous band around 12
-    # (the 95 % interval of the average of 20 chi-square(12) values is [9.9, 14.3]).
-    rng = np.random.default_rng(7)
+def small_monte_carlo_nees(cls, draw, seed):
+    """Run-averaged NEES of 20 runs of 10 s with truth process noise = Q (the truth's initial error drawn
+    through `draw`, the filter's retraction), time-averaged: inside the 95 % interval of the average of 20
+    chi-square(12) values ([9.9, 14.3])."""
+    rng = np.random.default_rng(seed)
     runs, steps = 20, 100
     nees = np.zeros(steps)
     Lq, Lr, Lp = (np.sqrt(c) for c in (Q, RN, P0))
     for _ in range(runs):
-        xt = retract(x0(), Lp * rng.normal(size=12))
-        f = filter_baselines.Ekf(**args())
+        xt = draw(x0(), Lp * rng.normal(size=12))
+        f = cls(**args())
         for i in range(steps):
             tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
             xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
@@ -186,6 +187,10 @@ def test_small_monte_carlo_nees():
             nees[i] += f.nees(xt) / runs
     lo, hi = filter.chi2_interval(12, runs)
     assert lo < nees.mean() < hi
+
+
+def test_small_monte_carlo_nees():
+    small_monte_carlo_nees(filter_baselines.Ekf, retract, 7)
 
 
 def extended(x):
@@ -278,18 +283,4 @@ def test_iekf_jacobians_against_central_differences(measurement):
 
 
 def test_iekf_small_monte_carlo_nees_in_its_own_coordinates():
-    rng = np.random.default_rng(9)
-    runs, steps = 20, 100
-    nees = np.zeros(steps)
-    Lq, Lr, Lp = (np.sqrt(c) for c in (Q, RN, P0))
-    for _ in range(runs):
-        xt = se23_retract(x0(), Lp * rng.normal(size=12))
-        f = filter_baselines.Iekf(**args())
-        for i in range(steps):
-            tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
-            xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
-            assert f.predict(np.zeros(6), 0.1) == "ok"
-            f.update(filter.measure(xt, "pose", noise=Lr * rng.normal(size=12)))
-            nees[i] += f.nees(xt) / runs
-    lo, hi = filter.chi2_interval(12, runs)
-    assert lo < nees.mean() < hi
+    small_monte_carlo_nees(filter_baselines.Iekf, se23_retract, 9)
