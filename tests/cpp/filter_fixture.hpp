@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "test_alloc_counter.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
@@ -174,6 +175,17 @@ Mc run_mc(int runs, double duration, const Mat12<double>& P0, const Mat12<double
   out.frac_inside = static_cast<double>(inside) / steps;
   out.mean_nis = nis_sum / nis_n;
   return out;
+}
+
+/// Heap allocations made by n predict + update steps of a filter (0 is the contract).
+template <class Filter>
+long allocations_over_steps(Filter& f, const Vec12<double>& z, int n = 10) {
+  const long before = tse3gnc_test::allocations();
+  for (int i = 0; i < n; ++i) {
+    f.predict(Vec6<double>::Zero(), 0.1);
+    f.update(z);
+  }
+  return tse3gnc_test::allocations() - before;
 }
 
 /// The gentle-noise Monte Carlo check shared by the filters (per 0.1 s step): process [1e-3 rad, 0.1 m,

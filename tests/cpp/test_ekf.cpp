@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "filter_fixture.hpp"
-#include "test_alloc_counter.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/gravity/exact_ellipsoid.hpp"
 #include "tse3gnc/filter/consistency.hpp"
@@ -198,13 +197,7 @@ TEST(Ekf, NoHeapAllocationInPredictAndUpdate) {
   const Model m = bennu_model(Measurement::se3_log);
   Ekf e(m, bennu_x0(), diag_var(0.05, 20, 0.02, 0.1), diag_var(1e-3, 0.1, 1e-3, 1e-2),
         diag_var(0.02, 5, 0.01, 0.05));
-  const Vec12<double> z = m.predict_measurement(bennu_x0());
-  const long before = tse3gnc_test::allocations();
-  for (int i = 0; i < 10; ++i) {
-    e.predict(Vec6<double>::Zero(), 0.1);
-    e.update(z);
-  }
-  EXPECT_EQ(tse3gnc_test::allocations() - before, 0);
+  EXPECT_EQ(allocations_over_steps(e, m.predict_measurement(bennu_x0())), 0);
 }
 
 TEST(Ekf, MonteCarloConsistency) {

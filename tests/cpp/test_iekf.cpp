@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "filter_fixture.hpp"
-#include "test_alloc_counter.hpp"
 #include "tse3gnc/dynamics/gravity/point_mass.hpp"
 #include "tse3gnc/filter/ekf.hpp"
 #include "tse3gnc/filter/iekf.hpp"
@@ -256,13 +255,7 @@ TEST(Iekf, StatusesAndNoHeapAllocation) {
   z(4) += 50 * std::sqrt(f.covariance()(4, 4) + 25);
   EXPECT_EQ(f.update(z).status, Status::gated);
   f.set_gate(0);
-  const Vec12<double> z0 = m.predict_measurement(bennu_x0());
-  const long before = tse3gnc_test::allocations();
-  for (int i = 0; i < 10; ++i) {
-    f.predict(Vec6<double>::Zero(), 0.1);
-    f.update(z0);
-  }
-  EXPECT_EQ(tse3gnc_test::allocations() - before, 0);
+  EXPECT_EQ(allocations_over_steps(f, m.predict_measurement(bennu_x0())), 0);
 }
 
 TEST(Iekf, MonteCarloConsistency) {
