@@ -36,7 +36,10 @@ def _fmt(value: Any, fmt: str) -> str:
 
 def summary_table(summaries: list[dict[str, Any]]) -> str:
     """A Markdown table, one column per run."""
-    heads = [f"{s['scenario']} ({s['nav']}, {s.get('filter', 'ukf')}, seed {s['seed']})" for s in summaries]
+    heads = [
+        f"{s['scenario']} (nav {s['nav']}, filter {s.get('filter', 'ukf')}, seed {s['seed']})"
+        for s in summaries
+    ]
     lines = ["| | " + " | ".join(heads) + " |", "|---" * (len(heads) + 1) + "|"]
     for key, label, fmt in _ROWS:
         lines.append(f"| {label} | " + " | ".join(_fmt(s.get(key), fmt) for s in summaries) + " |")

@@ -470,6 +470,8 @@ def campaign_statistics(
         "scenario": manifest["scenario"],
         "seed": manifest["seed"],
         "nav": nav,
+        # the runs' filter (one per campaign: it is part of the configuration hash)
+        "filter": str(summaries[0].get("filter", "ukf")) if summaries else None,
         "runs": n,
         "config_hash": manifest["config_hash"],
         "converged_fraction": n_conv / n,
@@ -536,7 +538,10 @@ def _figures(folder: Path, summary: dict[str, Any], st: dict[str, np.ndarray], c
 
     t = st["t"]
     n = summary["runs"]
-    title = f"{summary['scenario']}: {n} runs (seed {summary['seed']}, nav = {summary['nav']})"
+    title = (
+        f"{summary['scenario']}: {n} runs (seed {summary['seed']}, nav = {summary['nav']}, "
+        f"filter = {summary.get('filter', 'ukf')})"
+    )
     if "nees_mean" in st:
         fig, axes = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
         for ax, name, dof in ((axes[0], "nees", summary["nees_dof"]), (axes[1], "nis", summary["nis_dof"])):
@@ -725,7 +730,6 @@ def montecarlo(
     new = len(pending) - len(failed)
     runs_s = clock["last"] - clock["ready"]
     summary.update(
-        filter=str(scenario.config["filter"]["type"]),
         runs_requested=int(runs),
         runs_new=new,
         workers=n_workers,
