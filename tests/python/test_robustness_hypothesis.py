@@ -28,6 +28,7 @@ from hypothesis import strategies as st
 import tse3gnc.control as control
 import tse3gnc.dynamics as dynamics
 import tse3gnc.filter as tfilter
+import tse3gnc.filter_baselines as filter_baselines
 import tse3gnc.gravity as gravity
 import tse3gnc.lie as lie
 
@@ -662,6 +663,7 @@ def test_filter_construction(Q: Any, R: Any, P0: Any, alpha: Any, gate: Any, x0:
         _filter_ok(f)
 
 
+@pytest.mark.parametrize("cls", ["Ukf", "Ekf", "Iekf"])
 @examples(1500)
 @given(
     P0=covariances(12),
@@ -671,13 +673,15 @@ def test_filter_construction(Q: Any, R: Any, P0: Any, alpha: Any, gate: Any, x0:
     noise=arrays((12,), batch=False),
 )
 @counted
-def test_filter_steps(P0: Any, u: Any, dt: Any, z: Any, noise: Any) -> None:
-    # A valid filter fed bad steps: every call returns a status or raises naming the argument, and the filter
-    # state stays finite, symmetric and positive definite whatever happened.
+def test_filter_steps(cls: str, P0: Any, u: Any, dt: Any, z: Any, noise: Any) -> None:
+    # A valid filter (the UKF, the EKF or the invariant EKF) fed bad steps: every call returns a status or
+    # raises naming the argument, and the filter state stays finite, symmetric and positive definite
+    # whatever happened.
+    make = getattr(tfilter, cls, None) or getattr(filter_baselines, cls)
     try:
-        f = tfilter.Ukf(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, P0, gate=42.6)
+        f = make(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, P0, gate=42.6)
     except (ValueError, TypeError):
-        f = tfilter.Ukf(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, R0, gate=42.6)
+        f = make(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, R0, gate=42.6)
     if isinstance(dt, float) and math.isfinite(dt) and abs(dt) > 10:
         dt = math.copysign(10.0, dt)
     st1 = check("filter.Ukf.predict", f.predict, (u, dt), ["u", "dt"])

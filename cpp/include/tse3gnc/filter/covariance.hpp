@@ -19,20 +19,50 @@ inline void symmetrize(Mat& A) noexcept {
   A = (typename Mat::Scalar(0.5) * (A + A.transpose())).eval();
 }
 
-/// If P is not positive definite (Cholesky fails or a diagonal entry is <= 0), floor its eigenvalues at
-/// max(floor_rel * largest |eigenvalue|, floor_abs) and rebuild it. Returns true if it repaired.
+/// Keep P symmetric positive definite, in a way that does not depend on the units of its coordinates.
+/// With D = diag(P) > 0, take the correlation matrix C = D^-1/2 P D^-1/2 (unit diagonal) and its Cholesky
+/// factor L. P is accepted if trace(C^-1) = |L^-1|_F^2 <= 1 / floor_rel, which bounds the smallest
+/// eigenvalue of C below by floor_rel: P is then positive definite robustly (round-off of 1e-16 moves C's
+/// eigenvalues by ~1e-15), so every Cholesky of it succeeds, whatever the scaling. (The Cholesky pivots
+/// alone do not bound it: a C with pivots >= 3e-12 can have an eigenvalue of -1e-16.) Otherwise the
+/// eigenvalues of C are floored at 2 N floor_rel times its largest and P = D^1/2 C D^1/2 is rebuilt, so a
+/// well-known coordinate (1e-11 rad^2 beside 1e4 m^2) keeps its variance. A non-positive or non-finite
+/// diagonal has no scale: then P's own eigenvalues are floored at max(floor_rel * largest |eigenvalue|,
+/// floor_abs). Returns true if it repaired.
 template <class S, int N>
 inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_abs) noexcept {
-  Eigen::LLT<Eigen::Matrix<S, N, N>> llt(P);
-  if (llt.info() == Eigen::Success && P.diagonal().minCoeff() > S(0)) return false;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, N, N>> es(P);
-  Eigen::Matrix<S, N, 1> d = es.eigenvalues();
-  const S top = std::max(d.cwiseAbs().maxCoeff(), S(0));
+  using MatN = Eigen::Matrix<S, N, N>;
+  const Eigen::Matrix<S, N, 1> d = P.diagonal();
+  if (d.allFinite() && d.minCoeff() > S(0)) {
+    const Eigen::Matrix<S, N, 1> s = d.cwiseSqrt().cwiseInverse();
+    MatN C = s.asDiagonal() * P * s.asDiagonal();
+    Eigen::LLT<MatN> llt(C);
+    if (llt.info() == Eigen::Success) {
+      MatN Linv = MatN::Identity();
+      llt.matrixL().solveInPlace(Linv);
+      if (Linv.squaredNorm() <= S(1) / floor_rel) return false;
+    }
+    if (C.allFinite()) {
+      Eigen::SelfAdjointEigenSolver<MatN> es(C);
+      Eigen::Matrix<S, N, 1> ev = es.eigenvalues();
+      const S fl = S(2 * N) * floor_rel * std::max(ev.maxCoeff(), S(1));
+      for (int i = 0; i < N; ++i)
+        if (!(ev(i) >= fl)) ev(i) = fl;
+      C = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+      const Eigen::Matrix<S, N, 1> r = d.cwiseSqrt();
+      P = r.asDiagonal() * C * r.asDiagonal();
+      symmetrize(P);
+      return true;
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<MatN> es(P);
+  Eigen::Matrix<S, N, 1> ev = es.eigenvalues();
+  const S top = std::max(ev.cwiseAbs().maxCoeff(), S(0));
   S floor = std::max(floor_rel * top, floor_abs);
   if (!std::isfinite(floor)) floor = S(1);
   for (int i = 0; i < N; ++i)
-    if (!(d(i) >= floor)) d(i) = floor;
-  P = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+    if (!(ev(i) >= floor)) ev(i) = floor;
+  P = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
   symmetrize(P);
   return true;
 }
