@@ -8,7 +8,8 @@ void bind_lie(pybind11::module_ m);       // bindings/lie.cpp
 void bind_dynamics(pybind11::module_ m);  // bindings/dynamics.cpp (gravity fields, wrench, integrators)
 void bind_filter(pybind11::module_ m);    // bindings/filter.cpp
 void bind_filter_baselines(pybind11::module_ m);  // bindings/filter_baselines.cpp (EKF; on filter)
-void bind_control(pybind11::module_ m);   // bindings/control.cpp (controller and guidance)
-void bind_sim(pybind11::module_ m);       // bindings/sim.cpp
-void bind_gravity_hifi(pybind11::module_ m);  // bindings/gravity_hifi.cpp (harmonics, polyhedron, SRP; on dynamics)
+void bind_control(pybind11::module_ m);           // bindings/control.cpp (controller and guidance)
+void bind_sim(pybind11::module_ m);               // bindings/sim.cpp
+void bind_gravity_hifi(
+    pybind11::module_ m);  // bindings/gravity_hifi.cpp (harmonics, polyhedron, SRP; on dynamics)
 }  // namespace tse3gnc

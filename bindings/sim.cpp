@@ -26,12 +26,14 @@ namespace {
 namespace py = pybind11;
 using py_detail::Array;
 using Field = gravity::Model<double>;
-using Loop = sim::ClosedLoop<Field>;                  // UKF navigation (the paper's)
+using Loop = sim::ClosedLoop<Field>;                    // UKF navigation (the paper's)
 using LoopEkf = sim::ClosedLoop<Field, filter::Ekf>;    // Lie-group EKF baseline
 using LoopIekf = sim::ClosedLoop<Field, filter::Iekf>;  // invariant EKF baseline
 using Config = sim::ClosedLoopConfig<Field>;
 
-std::string key_name(const char* k) { return std::string("config['") + k + "']"; }
+std::string key_name(const char* k) {
+  return std::string("config['") + k + "']";
+}
 
 py::handle need(const py::dict& d, const char* k) {
   if (!d.contains(k)) throw py::value_error(key_name(k) + ": missing");
@@ -48,7 +50,9 @@ double get_float(const py::dict& d, const char* k) {
   }
 }
 
-double get_float_or(const py::dict& d, const char* k, double def) { return d.contains(k) ? get_float(d, k) : def; }
+double get_float_or(const py::dict& d, const char* k, double def) {
+  return d.contains(k) ? get_float(d, k) : def;
+}
 
 double get_positive(const py::dict& d, const char* k) {
   const double x = get_float(d, k);
@@ -94,12 +98,14 @@ Mat3<double> get_rotation(const py::dict& d, const char* k) {
 }
 
 RigidBody<double> make_body(double mass, const Mat3<double>& J, const char* what) {
-  if (!(mass > 0) || !std::isfinite(mass)) throw py::value_error(std::string(what) + " mass: expected a finite number > 0");
+  if (!(mass > 0) || !std::isfinite(mass))
+    throw py::value_error(std::string(what) + " mass: expected a finite number > 0");
   if ((J - J.transpose()).cwiseAbs().maxCoeff() > 1e-9 * J.cwiseAbs().maxCoeff())
     throw py::value_error(std::string(what) + " inertia: expected a symmetric matrix");
   Eigen::SelfAdjointEigenSolver<Mat3<double>> es(J);
   const Vec3<double> ev = es.eigenvalues();
-  if (!(ev(0) > 0)) throw py::value_error(std::string(what) + " inertia: expected a positive-definite matrix");
+  if (!(ev(0) > 0))
+    throw py::value_error(std::string(what) + " inertia: expected a positive-definite matrix");
   if (ev(0) + ev(1) < ev(2) * (1 - 1e-12))
     throw py::value_error(std::string(what) + " inertia: principal moments violate J1 + J2 >= J3");
   RigidBody<double> b;
@@ -116,7 +122,8 @@ Field make_field(const py::dict& g, double mu_override, double c20_scale, double
     return gravity::Degree2<double>(mu, c20_scale * get_float(g, "c20"), c22_scale * get_float(g, "c22"),
                                     get_positive(g, "r_ref"));
   if (model == "exact_ellipsoid")
-    return gravity::ExactEllipsoid<double>(mu, get_positive(g, "a"), get_positive(g, "b"), get_positive(g, "c"));
+    return gravity::ExactEllipsoid<double>(mu, get_positive(g, "a"), get_positive(g, "b"),
+                                           get_positive(g, "c"));
   // File-based fields (issue 9): construction-time I/O; a bad file is a ValueError naming it.
   if (model == "polyhedron" || model == "spherical_harmonics") {
     const std::string path = get_str(g, "file");
@@ -128,8 +135,10 @@ Field make_field(const py::dict& g, double mu_override, double c20_scale, double
     }
   }
   throw py::value_error(
-      "config['gravity']['model']: expected 'point_mass', 'degree2', 'exact_ellipsoid', 'spherical_harmonics' or "
-      "'polyhedron', got '" + model + "'");
+      "config['gravity']['model']: expected 'point_mass', 'degree2', 'exact_ellipsoid', "
+      "'spherical_harmonics' or "
+      "'polyhedron', got '" +
+      model + "'");
 }
 
 Config make_config(const py::dict& d) {
@@ -143,7 +152,8 @@ Config make_config(const py::dict& d) {
     throw py::value_error("config['filter_dt']: expected a whole multiple of config['truth_dt']");
   c.body = make_body(get_positive(d, "mass"), get_mat3(d, "inertia"), "config['mass'/'inertia']:");
   c.spin_rate = get_float(d, "spin_rate");
-  if (!py::isinstance<py::dict>(need(d, "gravity"))) throw py::value_error("config['gravity']: expected a dict");
+  if (!py::isinstance<py::dict>(need(d, "gravity")))
+    throw py::value_error("config['gravity']: expected a dict");
   const py::dict g = d["gravity"].cast<py::dict>();
   c.field = make_field(g, std::numeric_limits<double>::quiet_NaN(), 1.0, 1.0);
   c.truth_body = c.body;
@@ -177,10 +187,12 @@ Config make_config(const py::dict& d) {
   if (d.contains("bias")) c.bias = get_vec<12>(d, "bias");
   c.truth_process_noise = get_bool_or(d, "truth_process_noise", false);
   const std::string meas = get_str(d, "measurement", "pose");
-  if (meas != "pose" && meas != "se3_log") throw py::value_error("config['measurement']: expected 'pose' or 'se3_log'");
+  if (meas != "pose" && meas != "se3_log")
+    throw py::value_error("config['measurement']: expected 'pose' or 'se3_log'");
   c.measurement = meas == "pose" ? filter::Measurement::pose : filter::Measurement::se3_log;
   const std::string method = get_str(d, "method", "rkmk4");
-  if (method != "rkmk4" && method != "lgvi") throw py::value_error("config['method']: expected 'rkmk4' or 'lgvi'");
+  if (method != "rkmk4" && method != "lgvi")
+    throw py::value_error("config['method']: expected 'rkmk4' or 'lgvi'");
   c.method = method == "rkmk4" ? dynamics::Method::rkmk4 : dynamics::Method::lgvi;
   c.substeps = d.contains("substeps") ? d["substeps"].cast<int>() : 1;
   if (c.substeps < 1) throw py::value_error("config['substeps']: expected an integer >= 1");
@@ -190,7 +202,8 @@ Config make_config(const py::dict& d) {
   c.gate_probability = get_float_or(d, "gate_probability", 0.0);
   c.reject_stale = get_bool_or(d, "reject_stale", true);
   c.gate_recovery_after = d.contains("gate_recovery_after") ? d["gate_recovery_after"].cast<int>() : 300;
-  if (c.gate_recovery_after < 0) throw py::value_error("config['gate_recovery_after']: expected an integer >= 0");
+  if (c.gate_recovery_after < 0)
+    throw py::value_error("config['gate_recovery_after']: expected an integer >= 0");
   if (!(c.gate_probability >= 0 && c.gate_probability < 1))
     throw py::value_error("config['gate_probability']: expected 0 (off) or a number in (0, 1)");
   auto& f = c.faults;
@@ -203,7 +216,8 @@ Config make_config(const py::dict& d) {
   f.burst_duration = get_float_or(d, "burst_duration", 0.0);
   f.burst_factor = get_float_or(d, "burst_factor", 10.0);
   for (double p : {f.dropout_probability, f.outlier_probability})
-    if (!(p >= 0 && p < 1)) throw py::value_error("config['dropout_probability'/'outlier_probability']: expected [0, 1)");
+    if (!(p >= 0 && p < 1))
+      throw py::value_error("config['dropout_probability'/'outlier_probability']: expected [0, 1)");
 
   const Mat3<double> Rref = get_rotation(d, "R_ref");
   const std::string mode = get_str(d, "guidance_mode", "hover");
@@ -211,7 +225,8 @@ Config make_config(const py::dict& d) {
     guidance::Hover<double> h;
     h.point = get_vec<3>(d, "hover_point");
     const std::string fr = get_str(d, "hover_frame", "body");
-    if (fr != "body" && fr != "inertial") throw py::value_error("config['hover_frame']: expected 'body' or 'inertial'");
+    if (fr != "body" && fr != "inertial")
+      throw py::value_error("config['hover_frame']: expected 'body' or 'inertial'");
     h.frame = fr == "body" ? guidance::PointFrame::body : guidance::PointFrame::inertial;
     h.spin_rate = c.spin_rate;
     h.attitude = Rref;
@@ -229,8 +244,9 @@ Config make_config(const py::dict& d) {
     const std::string sel = get_str(d, "orbit_selection", "sampled");
     if (sel != "sampled" && sel != "continuous")
       throw py::value_error("config['orbit_selection']: expected 'sampled' or 'continuous'");
-    guidance::Orbit<double> o(c.field.mu(), k, n,
-                              sel == "sampled" ? guidance::OrbitMode::sampled : guidance::OrbitMode::continuous, Rref);
+    guidance::Orbit<double> o(
+        c.field.mu(), k, n, sel == "sampled" ? guidance::OrbitMode::sampled : guidance::OrbitMode::continuous,
+        Rref);
     if (!o.valid()) throw py::value_error("config['orbit']: expected a > 0 and 0 <= e < 1");
     c.guidance = std::move(o);
   } else {
@@ -248,7 +264,8 @@ Config make_config(const py::dict& d) {
   c.gains.a2 = a(1);
   c.gains.a3 = a(2);
   if (!c.gains.valid())
-    throw py::value_error("config['gains'/'morse_a']: expected k11, k12, k21, k22, kappa > 0 and a1 > a2 > a3 >= 1");
+    throw py::value_error(
+        "config['gains'/'morse_a']: expected k11, k12, k21, k22, kappa > 0 and a1 > a2 > a3 >= 1");
   const std::string cf = get_str(d, "control_frame", "inertial");
   if (cf == "inertial")
     c.control.frame = control::TranslationFrame::inertial;
@@ -265,7 +282,8 @@ Config make_config(const py::dict& d) {
   if (!(c.control.max_force > 0) || !(c.control.max_torque > 0))
     throw py::value_error("config['max_force'/'max_torque']: expected numbers > 0 (inf: no limit)");
   const std::string sat = get_str(d, "saturation", "norm");
-  if (sat != "norm" && sat != "per_axis") throw py::value_error("config['saturation']: expected 'norm' or 'per_axis'");
+  if (sat != "norm" && sat != "per_axis")
+    throw py::value_error("config['saturation']: expected 'norm' or 'per_axis'");
   c.control.saturation = sat == "norm" ? control::Saturation::by_norm : control::Saturation::per_axis;
   const std::string srp_model = get_str(d, "srp_model", "none");
   try {
@@ -273,7 +291,8 @@ Config make_config(const py::dict& d) {
       c.srp = srp::Cannonball<double>(get_positive(d, "srp_area"), get_float(d, "srp_cr"));
     } else if (srp_model == "box") {
       const auto L = get_vec<3>(d, "srp_size");
-      c.srp = srp::box_plates<double>(L(0), L(1), L(2), get_float(d, "srp_specular"), get_float(d, "srp_diffuse"));
+      c.srp = srp::box_plates<double>(L(0), L(1), L(2), get_float(d, "srp_specular"),
+                                      get_float(d, "srp_diffuse"));
     } else if (srp_model != "none") {
       throw py::value_error("config['srp_model']: expected 'none', 'cannonball' or 'box'");
     }
@@ -282,7 +301,8 @@ Config make_config(const py::dict& d) {
   }
   if (srp_model != "none") {
     c.sun_direction_N = get_vec<3>(d, "sun_direction");
-    if (!(c.sun_direction_N.norm() > 0)) throw py::value_error("config['sun_direction']: expected a non-zero vector");
+    if (!(c.sun_direction_N.norm() > 0))
+      throw py::value_error("config['sun_direction']: expected a non-zero vector");
     c.sun_distance = get_positive(d, "sun_distance");
   }
   return c;
@@ -385,7 +405,8 @@ void bind_loop(py::module_ m, const char* name, const char* doc) {
       .def_property_readonly("steps_done", &L::steps_done)
       .def_property_readonly("done", &L::done)
       .def_property_readonly("collided", &L::collided)
-      .def_property_readonly("termination", [](const L& l) { return std::string(sim::to_string(l.termination())); })
+      .def_property_readonly("termination",
+                             [](const L& l) { return std::string(sim::to_string(l.termination())); })
       .def_property_readonly("wall_s", &L::wall_seconds)
       .def(
           "advance",

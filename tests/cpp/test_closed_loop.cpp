@@ -18,7 +18,8 @@ constexpr double kDeg = M_PI / 180.0;
 
 Vec12 sig(double th, double r, double w, double v) {
   Vec12 s;
-  s << Vec3<double>::Constant(th), Vec3<double>::Constant(r), Vec3<double>::Constant(w), Vec3<double>::Constant(v);
+  s << Vec3<double>::Constant(th), Vec3<double>::Constant(r), Vec3<double>::Constant(w),
+      Vec3<double>::Constant(v);
   return s;
 }
 

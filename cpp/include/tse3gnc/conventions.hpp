@@ -14,11 +14,16 @@
 
 namespace tse3gnc {
 
-template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
-template <class S> using Vec6 = Eigen::Matrix<S, 6, 1>;
-template <class S> using Mat3 = Eigen::Matrix<S, 3, 3>;
-template <class S> using Mat4 = Eigen::Matrix<S, 4, 4>;
-template <class S> using Mat6 = Eigen::Matrix<S, 6, 6>;
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Vec6 = Eigen::Matrix<S, 6, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+template <class S>
+using Mat4 = Eigen::Matrix<S, 4, 4>;
+template <class S>
+using Mat6 = Eigen::Matrix<S, 6, 6>;
 
 /// Outcome of a step function: step functions never throw, they report (DESIGN section 6).
 enum class Status : std::uint8_t {
@@ -34,14 +39,22 @@ enum class Status : std::uint8_t {
 
 inline const char* to_string(Status s) noexcept {
   switch (s) {
-    case Status::ok: return "ok";
-    case Status::repaired: return "repaired";
-    case Status::rejected: return "rejected";
-    case Status::non_finite_input: return "non_finite_input";
-    case Status::gated: return "gated";
-    case Status::inside_body: return "inside_body";
-    case Status::not_converged: return "not_converged";
-    case Status::invalid_argument: return "invalid_argument";
+    case Status::ok:
+      return "ok";
+    case Status::repaired:
+      return "repaired";
+    case Status::rejected:
+      return "rejected";
+    case Status::non_finite_input:
+      return "non_finite_input";
+    case Status::gated:
+      return "gated";
+    case Status::inside_body:
+      return "inside_body";
+    case Status::not_converged:
+      return "not_converged";
+    case Status::invalid_argument:
+      return "invalid_argument";
   }
   return "unknown";
 }
@@ -50,10 +63,10 @@ namespace tol {
 // Small-angle switch points, one per coefficient family. Below the switch a Taylor series in theta^2 is
 // used, with enough terms that its truncation error is below 1e-20 relative at the switch; above it the
 // closed form, whose cancellation error there is below 1e-15 relative (see lie/so3.hpp).
-inline constexpr double exp_series = 1e-4;      ///< sin(t)/t, (1-cos t)/t^2: no cancellation, series only near 0
-inline constexpr double jac_series = 0.5;       ///< (t - sin t)/t^3 and the SE(3) Q coefficients
-inline constexpr double jacinv_series = 0.5;    ///< (1 - (t/2)cot(t/2))/t^2
-inline constexpr double log_series = 1e-8;      ///< atan2(n, w)/n in the quaternion log
+inline constexpr double exp_series = 1e-4;  ///< sin(t)/t, (1-cos t)/t^2: no cancellation, series only near 0
+inline constexpr double jac_series = 0.5;   ///< (t - sin t)/t^3 and the SE(3) Q coefficients
+inline constexpr double jacinv_series = 0.5;  ///< (1 - (t/2)cot(t/2))/t^2
+inline constexpr double log_series = 1e-8;    ///< atan2(n, w)/n in the quaternion log
 }  // namespace tol
 
 }  // namespace tse3gnc

@@ -8,8 +8,9 @@
 //               last step, then update with the new measurement if there is one).
 //   guidance    hover or orbit reference from the navigation state; control: the tracking law; the wrench
 //               is held until the next filter step.
-// nav = ukf: guidance and control see the filter's estimate. nav = truth: they see the true state (to separate
-// control from estimation); the filter still runs on the same measurements, so its statistics are recorded.
+// nav = ukf: guidance and control see the filter's estimate. nav = truth: they see the true state (to
+// separate control from estimation); the filter still runs on the same measurements, so its statistics are
+// recorded.
 //
 // Everything is allocated at construction (the record buffers included); advance() does not allocate,
 // does not throw, and stops early with a reason if the truth cannot be propagated (e.g. inside the body).
@@ -113,11 +114,16 @@ enum class Termination : std::uint8_t { running, completed, truth_failed, collis
 
 inline const char* to_string(Termination t) noexcept {
   switch (t) {
-    case Termination::running: return "running";
-    case Termination::completed: return "completed";
-    case Termination::truth_failed: return "truth_failed";
-    case Termination::collision: return "collision";
-    case Termination::bad_config: return "bad_config";
+    case Termination::running:
+      return "running";
+    case Termination::completed:
+      return "completed";
+    case Termination::truth_failed:
+      return "truth_failed";
+    case Termination::collision:
+      return "collision";
+    case Termination::bad_config:
+      return "bad_config";
   }
   return "unknown";
 }
@@ -150,8 +156,8 @@ class ClosedLoop {
     const double ratio = cfg.filter_dt / cfg.truth_dt;
     n_truth_ = static_cast<int>(std::lround(ratio));
     steps_total_ = static_cast<int>(std::floor(cfg.duration / cfg.filter_dt + 1e-9));
-    if (!(cfg.truth_dt > 0) || !(cfg.filter_dt > 0) || n_truth_ < 1 || std::abs(ratio - n_truth_) > 1e-6 * ratio ||
-        steps_total_ < 1 || !cfg.x0.all_finite()) {
+    if (!(cfg.truth_dt > 0) || !(cfg.filter_dt > 0) || n_truth_ < 1 ||
+        std::abs(ratio - n_truth_) > 1e-6 * ratio || steps_total_ < 1 || !cfg.x0.all_finite()) {
       termination_ = Termination::bad_config;
       steps_total_ = 0;
     }
@@ -316,7 +322,8 @@ class ClosedLoop {
     }
     const State<double>& xh = ukf_.state();
     const State<double>& xn = cfg_.nav == Nav::ukf ? xh : x_;
-    const Reference<double> ref = std::visit([&](const auto& g) { return g.reference(t, xn); }, cfg_.guidance);
+    const Reference<double> ref =
+        std::visit([&](const auto& g) { return g.reference(t, xn); }, cfg_.guidance);
     Vec6<double> gw = Vec6<double>::Zero();
     if (cfg_.control.gravity_compensation)
       gw = dynamics::gravity_wrench_at<double>(cfg_.field, cfg_.body, cfg_.spin_rate, t, xn);
