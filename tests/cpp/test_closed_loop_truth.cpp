@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "test_scale.hpp"
 #include "tse3gnc/control/tracking.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/lgvi.hpp"
@@ -279,7 +280,8 @@ TEST(ClosedLoopTruth, LyapunovDecreases) {
 }
 
 // Almost-global convergence: 100 random initial attitudes (25 of them at 179 deg from the reference) and
-// rates.
+// rates. Below full scale (TSE3GNC_TEST_SCALE) the same initial states are drawn and an evenly spaced subset
+// is flown, always including the three at rest next to the saddles.
 TEST(ClosedLoopTruth, AlmostGlobalFromRandomAttitudesAndRates) {
   Bennu bn;
   TrackingController<double> ctl(spacecraft(), bn.g);
@@ -288,6 +290,7 @@ TEST(ClosedLoopTruth, AlmostGlobalFromRandomAttitudesAndRates) {
   std::uniform_real_distribution<double> u01(0, 1);
   std::vector<double> t_att, t_pos;
   int failures = 0;
+  const int stride = static_cast<int>(100 / tse3gnc_test::scaled("evenly spaced initial states", 100, 10));
   for (int k = 0; k < 100; ++k) {
     State<double> x = bn.x0();
     const V3 axis = V3(n01(rng), n01(rng), n01(rng)).normalized();
@@ -304,6 +307,7 @@ TEST(ClosedLoopTruth, AlmostGlobalFromRandomAttitudesAndRates) {
         3.0 * std::cbrt(u01(rng)) * V3(n01(rng), n01(rng), n01(rng)).normalized();  // |omega| <= 3 rad/s
     if (k < 3) x.omega.setZero();  // at rest next to a saddle: the slowest case
     x.v = x.R.transpose() * (bn.x0().R * bn.x0().v);
+    if (k >= 3 && k % stride != 0) continue;
     const Result r = run(ctl, bn.hover, bn.field, bn.spin, x, 300.0, 41.4, kDeg, 200.0, hover_err);
     const bool ok = r.ok && r.t_att > 0 && r.t_pos > 0 && r.max_att_after < kDeg && r.max_pos_after < 41.4;
     if (!ok) ++failures;
@@ -313,10 +317,11 @@ TEST(ClosedLoopTruth, AlmostGlobalFromRandomAttitudesAndRates) {
   }
   std::sort(t_att.begin(), t_att.end());
   std::sort(t_pos.begin(), t_pos.end());
+  const size_t n = t_att.size();
   std::printf(
-      "MEASURED almost-global: %d/100 converged; 1 deg settle median %.1f s max %.1f s; 1%% settle median "
+      "MEASURED almost-global: %d/%zu converged; 1 deg settle median %.1f s max %.1f s; 1%% settle median "
       "%.1f s max %.1f s\n",
-      100 - failures, t_att[50], t_att.back(), t_pos[50], t_pos.back());
+      static_cast<int>(n) - failures, n, t_att[n / 2], t_att.back(), t_pos[n / 2], t_pos.back());
 }
 
 // Actuator limits: the commanded wrench never exceeds them, and the loop still converges, more slowly.
@@ -357,8 +362,9 @@ TEST(ClosedLoopTruth, PanOrbitConvergesAndStaysForAWholeOrbit) {
     EXPECT_NEAR(d0, 10.1e3, 0.1e3);
     TrackingController<double> ctl(spacecraft(), pan.g);
     auto dist = [&](double, const State<double>& x, const Reference<double>&) { return orb.distance(x.r); };
-    // truth at 0.01 s through the tumble, then 0.1 s (the control period) once the body is at rest
-    const double t_end = 2000.0 + period;
+    // truth at 0.01 s through the tumble, then 0.1 s (the control period) once the body is at rest; below
+    // full scale (TSE3GNC_TEST_SCALE) a part of the orbit, at least one hour, is followed after 2000 s
+    const double t_end = 2000.0 + tse3gnc_test::scaled_duration("orbit followed", period, 3600.0);
     const Result r = run(ctl, orb, pan.field, pan.spin, x0, t_end, 0.01 * d0, kDeg, 2000.0, dist,
                          [](double t) { return t < 2000.0 ? 0.01 : 0.1; });
     const char* name = mode == guidance::OrbitMode::continuous ? "continuous" : "sampled";

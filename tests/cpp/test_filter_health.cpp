@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <random>
 
+#include "test_scale.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
@@ -103,7 +104,7 @@ TEST(FilterHealth, LinearModelMillionStepsMatchesKalmanAndStaysSpd) {
   H.leftCols<3>().setIdentity();
   Eigen::Matrix<double, 6, 6> Pk = P0;
 
-  const long steps = 1000000;
+  const long steps = tse3gnc_test::scaled("linear-model steps", 1000000, 50000);
   long not_spd = 0, asym = 0, repaired = 0, rejected = 0;
   double max_rel = 0, max_white = 0, nees_sum = 0, min_ratio = 1;
   long nees_n = 0;
@@ -145,10 +146,10 @@ TEST(FilterHealth, LinearModelMillionStepsMatchesKalmanAndStaysSpd) {
   }
   const double nees = nees_sum / double(nees_n);
   std::printf(
-      "1e6 steps: not SPD %ld, asymmetric %ld, repaired %ld, rejected %ld; max relative deviation from "
+      "%ld steps: not SPD %ld, asymmetric %ld, repaired %ld, rejected %ld; max relative deviation from "
       "the Kalman P %.2e (Frobenius), %.2e (whitened by the Kalman P); min eig/max eig %.2e; "
       "time-averaged NEES %.4f (6 expected)\n",
-      not_spd, asym, repaired, rejected, max_rel, max_white, min_ratio, nees);
+      steps, not_spd, asym, repaired, rejected, max_rel, max_white, min_ratio, nees);
   EXPECT_EQ(not_spd, 0);
   EXPECT_EQ(asym, 0);
   EXPECT_EQ(repaired, 0);
@@ -193,7 +194,7 @@ TEST(FilterHealth, Tse3HundredThousandStepsStaySpdAndConsistent) {
   std::mt19937_64 rng(88);
   const Mat12 LQ = Qn.llt().matrixL(), LR = Rn.llt().matrixL(), L0 = P0.llt().matrixL();
   Filter f(m, m.retract(xt, L0 * normal<12>(rng)), P0, Qn, Rn);
-  const long steps = 100000;
+  const long steps = tse3gnc_test::scaled("TSE(3) steps", 100000, 5000);
   long not_spd = 0, asym = 0, repaired = 0, rejected = 0, nees_n = 0;
   double nees_sum = 0, min_ratio = 1, t = 0;
   for (long k = 0; k < steps; ++k) {
@@ -220,9 +221,9 @@ TEST(FilterHealth, Tse3HundredThousandStepsStaySpdAndConsistent) {
   }
   const double nees = nees_sum / double(nees_n);
   std::printf(
-      "TSE(3), 1e5 steps: not SPD %ld, asymmetric %ld, repaired %ld, rejected %ld; min eig/max eig %.2e; "
+      "TSE(3), %ld steps: not SPD %ld, asymmetric %ld, repaired %ld, rejected %ld; min eig/max eig %.2e; "
       "time-averaged NEES %.3f (12 expected)\n",
-      not_spd, asym, repaired, rejected, min_ratio, nees);
+      steps, not_spd, asym, repaired, rejected, min_ratio, nees);
   EXPECT_EQ(not_spd, 0);
   EXPECT_EQ(asym, 0);
   EXPECT_EQ(repaired, 0);

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "test_alloc_counter.hpp"
+#include "test_scale.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/filter/consistency.hpp"
@@ -18,6 +19,7 @@ using namespace tse3gnc;
 using filter::Mat12;
 using filter::Measurement;
 using filter::Vec12;
+using tse3gnc_test::scaled;
 
 namespace {
 
@@ -367,6 +369,7 @@ McConfig gentle(Measurement kind) {
 
 TEST(Tse3Filter, MonteCarloConsistency) {
   McConfig c = gentle(Measurement::pose);
+  c.runs = static_cast<int>(scaled("Monte Carlo runs", c.runs, 20));
   const McResult r = run_mc(c, bennu_model(c.kind));
   print("MC pose", r, c.runs);
   EXPECT_GT(r.mean_nees, r.lo);
@@ -379,7 +382,7 @@ TEST(Tse3Filter, MonteCarloConsistency) {
 TEST(Tse3Filter, TumbleThroughPiBothModelsAndSubtractionDiverges) {
   for (Measurement kind : {Measurement::pose, Measurement::se3_log}) {
     McConfig c = gentle(kind);
-    c.runs = 20;
+    c.runs = static_cast<int>(scaled("tumble runs", 20, 5));
     c.duration = 30;
     c.seed = 2 + static_cast<int>(kind);
     const McResult good = run_mc(c, bennu_model(kind));
@@ -406,7 +409,7 @@ TEST(Tse3Filter, TumbleThroughPiBothModelsAndSubtractionDiverges) {
 
 TEST(Tse3Filter, DroppedMeasurementsAndGatedOutliers) {
   McConfig c = gentle(Measurement::pose);
-  c.runs = 50;
+  c.runs = static_cast<int>(scaled("runs with the gate", 50, 10));
   c.drop_probability = 0.3;
   c.outlier_probability = 0.05;
   c.gate = filter::chi2_quantile(1 - 1e-4, 12);
@@ -423,7 +426,7 @@ TEST(Tse3Filter, DroppedMeasurementsAndGatedOutliers) {
 
   // Without the gate, the same outliers make the filter inconsistent (so the test above can fail).
   c.gate = 0;
-  c.runs = 20;
+  c.runs = static_cast<int>(scaled("runs without the gate", 20, 5));
   const McResult u = run_mc(c, bennu_model(c.kind));
   print("same, no gate", u, c.runs);
   EXPECT_GT(u.mean_nees, u.hi);
@@ -432,7 +435,7 @@ TEST(Tse3Filter, DroppedMeasurementsAndGatedOutliers) {
 TEST(Tse3Filter, MeasurementBiasModelled) {
   for (Measurement kind : {Measurement::pose, Measurement::se3_log}) {
     McConfig c = gentle(kind);
-    c.runs = 20;
+    c.runs = static_cast<int>(scaled("bias runs", 20, 5));
     c.duration = 30;
     c.true_bias << 0.03, -0.02, 0.01, 8, -6, 4, 0.01, 0, -0.01, 0.05, 0.05, -0.05;
     c.model_bias = true;
@@ -458,7 +461,8 @@ TEST(Tse3Filter, CovarianceStaysSpdOver1e5Steps) {
   Filter f(m, xt, P0, Qn, Rn);
   long repaired = 0, bad = 0, rejected = 0;
   double min_eig_rel = 1, t = 0;
-  for (int i = 0; i < 100000; ++i) {
+  const long steps = scaled("steps", 100000, 5000);
+  for (long i = 0; i < steps; ++i) {
     Status s;
     xt = m.propagate(xt, Vec6<double>::Zero(), sample(rng, Qn), t, 0.1, s);
     t += 0.1;
@@ -474,9 +478,9 @@ TEST(Tse3Filter, CovarianceStaysSpdOver1e5Steps) {
     }
   }
   std::printf(
-      "1e5 steps, Table 2 noise: non-SPD %ld, repaired %ld, rejected %ld, min eig/max eig %.2e, final "
+      "%ld steps, Table 2 noise: non-SPD %ld, repaired %ld, rejected %ld, min eig/max eig %.2e, final "
       "position error %.1f m (sigma %.1f m)\n",
-      bad, repaired, rejected, min_eig_rel, (f.state().r - xt.r).norm(),
+      steps, bad, repaired, rejected, min_eig_rel, (f.state().r - xt.r).norm(),
       std::sqrt(f.covariance().block<3, 3>(3, 3).trace()));
   EXPECT_EQ(bad, 0);
   EXPECT_EQ(rejected, 0);
