@@ -34,8 +34,8 @@ target_compile_options(tse3gnc_warnings INTERFACE -Wall -Wextra -Wpedantic -Werr
 if(TSE3GNC_SANITIZE)
   # GCC 12 reports false maybe-uninitialized warnings under the sanitizers with Eigen's debug aliasing check
   # (check_for_aliasing(dst, src) sees the not-yet-constructed dst of `const Mat3 Rt = R.transpose()`).
-  target_compile_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-                                                    -fno-omit-frame-pointer
+  set(_sanitizer_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(tse3gnc_warnings INTERFACE ${_sanitizer_flags}
                                                     $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
@@ -57,15 +57,22 @@ if(TSE3GNC_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 
-  # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project.
-  if(TSE3GNC_INSTALL AND NOT TSE3GNC_SANITIZE)
+  # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project (with
+  # the same compiler; in a sanitized build, with the sanitizers too).
+  if(TSE3GNC_INSTALL)
     set(_stage ${CMAKE_BINARY_DIR}/stage)
+    set(_example_options -DCMAKE_PREFIX_PATH=${_stage} -DCMAKE_BUILD_TYPE=Release
+                         -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+    if(TSE3GNC_SANITIZE)
+      list(JOIN _sanitizer_flags " " _flags)
+      list(APPEND _example_options "-DCMAKE_CXX_FLAGS=${_flags}")
+    endif()
     add_test(NAME embed.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${_stage})
     set_tests_properties(embed.install PROPERTIES FIXTURES_SETUP staged)
     add_test(NAME embed.example
              COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cpp/examples
                      ${CMAKE_BINARY_DIR}/example --build-generator ${CMAKE_GENERATOR}
-                     --build-options -DCMAKE_PREFIX_PATH=${_stage} -DCMAKE_BUILD_TYPE=Release
+                     --build-options ${_example_options}
                      --test-command tse3gnc_example)
     set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
   endif()

@@ -9,7 +9,7 @@ BENCH_BUILD := build/bench-cpp
 SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format
 
-.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test sanitize py py-test clean
+.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
@@ -46,20 +46,37 @@ bench-cpp: sysdeps venv
 cpp-test: cpp
 	cd $(CPP_BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# AddressSanitizer + UndefinedBehaviorSanitizer on the C++ suite. SAN_TESTS selects the test files (about
-# 100 s of CPU each to build under ASan); the two long closed-loop/health soak tests are left out by default.
-SAN_TESTS ?= ^test_(so3|se3|ukf|tse3_filter|closed_loop|control|gravity|polyhedron|spherical_harmonics|integrators|wrench|srp|guidance|ekf)$$
-sanitize: sysdeps venv
-	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON \
-	      -DTSE3GNC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="-O1" -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' >/dev/null
+# The whole C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (Debug: Eigen's assertions on; -O1;
+# -g1, line tables only, is enough for the reports' stacks and builds much faster than -g). Any report fails
+# the test (-fno-sanitize-recover=all; leaks included). TSE3GNC_TEST_SCALE=SAN_SCALE shortens the few long
+# Monte Carlo and soak loops (tests/cpp/test_scale.hpp), which run ~10x slower here; `make cpp-test` runs
+# them at full scale. SAN_TESTS (a regex on the test file names, e.g. '^test_(so3|se3)$$') builds a subset.
+SAN_TESTS ?=
+SAN_SCALE ?= 0.05
+san: sysdeps
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-g1" \
+	      -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
+	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' >/dev/null
 	cmake --build $(SAN_BUILD) -j $(JOBS)
-	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
+sanitize: san
+	cd $(SAN_BUILD) && TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
 py-test: py
 	$(VENV)/bin/pytest -q tests/python
 
-test: cpp-test py-test
-	@echo "== make test: C++ and Python suites passed"
+pytest-only:
+	$(VENV)/bin/pytest -q tests/python
+
+# CI (.ci/run). The C++ suite here is the sanitized one (`make sanitize`: one C++ build instead of two); the
+# optimised code runs in pytest through the module, and the optimised C++ suite at full scale is
+# `make cpp-test`. The module is built first; then pytest (one process) runs next to the sanitized build and
+# its ctest (two jobs each), so both cores stay busy; each part's output is printed when it ends, and either
+# failing fails make test.
+test: py
+	$(MAKE) --no-print-directory -j 2 --output-sync=target sanitize pytest-only
+	@echo "== make test: C++ suite (ASan + UBSan) and Python suite passed"
 
 demo: py
 	$(VENV)/bin/tse3gnc demo --out results
