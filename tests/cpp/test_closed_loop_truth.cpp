@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "test_random.hpp"
 #include "test_scale.hpp"
 #include "tse3gnc/control/tracking.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
@@ -293,19 +294,20 @@ TEST(ClosedLoopTruth, AlmostGlobalFromRandomAttitudesAndRates) {
   const int stride = static_cast<int>(100 / tse3gnc_test::scaled("evenly spaced initial states", 100, 10));
   for (int k = 0; k < 100; ++k) {
     State<double> x = bn.x0();
-    const V3 axis = V3(n01(rng), n01(rng), n01(rng)).normalized();
+    const V3 axis = tse3gnc_test::draw<3>(n01, rng).normalized();
     if (k < 25) {
       // 179 deg from the reference attitude, about random axes, the first three about its principal axes
       // (next to the Morse function's saddles)
       const V3 ax = k < 3 ? V3::Unit(k) : axis;
       x.R = bn.hover.attitude * so3::exp<double>(179 * kDeg * ax);
     } else {
-      const Eigen::Quaterniond q(n01(rng), n01(rng), n01(rng), n01(rng));  // uniform on SO(3)
+      const Eigen::Vector4d c = tse3gnc_test::draw<4>(n01, rng);
+      const Eigen::Quaterniond q(c(0), c(1), c(2), c(3));  // uniform on SO(3)
       x.R = q.normalized().toRotationMatrix();
     }
-    x.omega =
-        3.0 * std::cbrt(u01(rng)) * V3(n01(rng), n01(rng), n01(rng)).normalized();  // |omega| <= 3 rad/s
-    if (k < 3) x.omega.setZero();  // at rest next to a saddle: the slowest case
+    const V3 dir = tse3gnc_test::draw<3>(n01, rng).normalized();
+    x.omega = 3.0 * std::cbrt(u01(rng)) * dir;  // |omega| <= 3 rad/s
+    if (k < 3) x.omega.setZero();               // at rest next to a saddle: the slowest case
     x.v = x.R.transpose() * (bn.x0().R * bn.x0().v);
     if (k >= 3 && k % stride != 0) continue;
     const Result r = run(ctl, bn.hover, bn.field, bn.spin, x, 300.0, 41.4, kDeg, 200.0, hover_err);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "test_random.hpp"
 #include "tse3gnc/control/morse.hpp"
 #include "tse3gnc/control/tracking.hpp"
 #include "tse3gnc/guidance/hover.hpp"
@@ -25,7 +26,7 @@ namespace {
 std::mt19937_64 rng(12345);
 V3 rand_vec(double scale) {
   std::normal_distribution<double> n(0.0, 1.0);
-  return scale * V3(n(rng), n(rng), n(rng));
+  return scale * tse3gnc_test::draw<3>(n, rng);
 }
 M3 rand_rot() {
   return so3::exp<double>(rand_vec(1.5));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "test_random.hpp"
 #include "tse3gnc/guidance/attitude.hpp"
 #include "tse3gnc/guidance/hover.hpp"
 #include "tse3gnc/guidance/orbit.hpp"
@@ -18,7 +19,7 @@ namespace {
 std::mt19937_64 rng(7);
 V3 rand_vec(double s) {
   std::normal_distribution<double> n(0, 1);
-  return s * V3(n(rng), n(rng), n(rng));
+  return s * tse3gnc_test::draw<3>(n, rng);
 }
 M3 Rx(double a) {
   return so3::exp<double>(a * V3::UnitX());

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "test_random.hpp"
 #include "tse3gnc/lie/se3.hpp"
 
 namespace {
@@ -134,10 +135,10 @@ std::vector<Vec6<double>> cases_at(double t, std::mt19937_64& rng) {
     if (k < 3)
       axis = Vec3<double>::Unit(k) * (k == 1 ? -1.0 : 1.0);
     else
-      axis = Vec3<double>(n01(rng), n01(rng), n01(rng)).normalized();
+      axis = tse3gnc_test::draw<3>(n01, rng).normalized();
     Vec6<double> xi;
     xi.head<3>() = t * axis;
-    xi.tail<3>() = Vec3<double>(n01(rng), n01(rng), n01(rng));
+    xi.tail<3>() = tse3gnc_test::draw<3>(n01, rng);
     out.push_back(xi);
   }
   return out;
@@ -239,7 +240,10 @@ TEST(LieAccuracy, InlineAtan2) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<std::pair<double, double>> yx;
-  for (int i = 0; i < 200000; ++i) yx.emplace_back(u(rng), u(rng));
+  for (int i = 0; i < 200000; ++i) {
+    const double x = u(rng), y = u(rng);  // drawn x first (see test_random.hpp)
+    yx.emplace_back(y, x);
+  }
   for (double r : {0.19891236737965800691, 0.66817863791929891999, 1.0, 1e-300, 1e-12, 0.0}) {
     for (double f : {1 - 1e-15, 1.0, 1 + 1e-15}) {
       yx.emplace_back(r * f, 1.0);

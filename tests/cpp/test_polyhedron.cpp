@@ -247,7 +247,11 @@ TEST(Polyhedron, Atan2ArrayIsAccurate) {
   double worst = 0;
   for (int it = 0; it < 2000; ++it) {
     A y, x;
-    for (int k = 0; k < 16; ++k) y(k) = g(rng) * std::pow(10.0, 3 * g(rng)), x(k) = g(rng);
+    for (int k = 0; k < 16; ++k) {
+      const double m = g(rng), e = g(rng);  // in this order (the operands of * are unsequenced)
+      y(k) = m * std::pow(10.0, 3 * e);
+      x(k) = g(rng);
+    }
     if (it == 0) x(0) = 0, y(1) = 0.0, y(1) = 1e-300, x(2) = -1, y(2) = 1e-20, x(3) = 0, y(3) = -2;
     const A r = gravity::detail::atan2_array(y, x);
     for (int k = 0; k < 16; ++k) {

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "test_random.hpp"
 #include "tse3gnc/lie/se3.hpp"
 
 namespace {
@@ -38,7 +39,7 @@ std::vector<double> edge_angles() {
 
 V3 random_vec(std::mt19937_64& rng, double scale = 1.0) {
   std::normal_distribution<double> n01;
-  return scale * V3(n01(rng), n01(rng), n01(rng));
+  return scale * tse3gnc_test::draw<3>(n01, rng);
 }
 
 // Tangent vectors at angle a: coordinate axes and random axes, rho random (unit scale).
@@ -56,7 +57,8 @@ std::vector<V6> tangents(double a, std::mt19937_64& rng, int n_random = 4) {
 Pose random_pose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, M_PI);
   Pose g;
-  g.R = so3::exp<double>(V3(u(rng) * random_vec(rng).normalized()));
+  const V3 axis = random_vec(rng).normalized();  // before the angle (see test_random.hpp)
+  g.R = so3::exp<double>(V3(u(rng) * axis));
   g.t = random_vec(rng, 10.0);
   return g;
 }
@@ -192,7 +194,9 @@ TEST(SE3, LogOfExpIsIdentityBelowPi) {
   std::uniform_real_distribution<double> u(0, M_PI - 1e-9);
   for (int i = 0; i < 2000; ++i) {
     V6 xi;
-    xi << u(rng) * random_vec(rng).normalized(), random_vec(rng, 100.0);
+    const V3 axis = random_vec(rng).normalized();  // before the angle (see test_random.hpp)
+    const double angle = u(rng);
+    xi << angle * axis, random_vec(rng, 100.0);
     EXPECT_LE((se3::log<double>(se3::exp<double>(xi)) - xi).norm(), 4e-15 * xi.norm());
   }
 }
@@ -212,7 +216,7 @@ TEST(SE3, ExpOfLogIsIdentityIncludingPi) {
   }
   for (int i = 0; i < 2000; ++i) {
     Pose g;
-    g.R = so3::from_quaternion<double>(Eigen::Vector4d(n01(rng), n01(rng), n01(rng), n01(rng)).normalized());
+    g.R = so3::from_quaternion<double>(tse3gnc_test::draw<4>(n01, rng).normalized());
     g.t = random_vec(rng, 10.0);
     EXPECT_LE(maxabs(mat(se3::exp<double>(se3::log<double>(g))) - mat(g)), 1e-13);
   }

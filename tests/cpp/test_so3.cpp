@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "test_random.hpp"
 #include "tse3gnc/lie/so3.hpp"
 
 namespace {
@@ -35,13 +36,13 @@ std::vector<double> edge_angles() {
 std::vector<V3> axes(std::mt19937_64& rng, int n_random = 6) {
   std::vector<V3> a = {V3::UnitX(), V3::UnitY(), V3::UnitZ(), -V3::UnitX(), -V3::UnitY(), -V3::UnitZ()};
   std::normal_distribution<double> n01;
-  for (int i = 0; i < n_random; ++i) a.push_back(V3(n01(rng), n01(rng), n01(rng)).normalized());
+  for (int i = 0; i < n_random; ++i) a.push_back(tse3gnc_test::draw<3>(n01, rng).normalized());
   return a;
 }
 
 V3 random_vec(std::mt19937_64& rng, double scale = 1.0) {
   std::normal_distribution<double> n01;
-  return scale * V3(n01(rng), n01(rng), n01(rng));
+  return scale * tse3gnc_test::draw<3>(n01, rng);
 }
 
 // Rodrigues with angle and axis written out: an independent reference for exp.
@@ -100,7 +101,8 @@ TEST(SO3, LogOfExpIsIdentityBelowPi) {
     }
   std::uniform_real_distribution<double> u(0, M_PI - 1e-9);
   for (int i = 0; i < 2000; ++i) {
-    const V3 th = u(rng) * random_vec(rng).normalized();
+    const V3 axis = random_vec(rng).normalized();  // before the angle (see test_random.hpp)
+    const V3 th = u(rng) * axis;
     EXPECT_LE((so3::log<double>(so3::exp<double>(th)) - th).norm(), 2e-15 * th.norm());
   }
 }
@@ -122,7 +124,7 @@ TEST(SO3, ExpOfLogIsIdentityIncludingPi) {
   // every rotation: random quaternions, and all edge angles
   std::normal_distribution<double> n01;
   for (int i = 0; i < 2000; ++i) {
-    const Eigen::Vector4d q = Eigen::Vector4d(n01(rng), n01(rng), n01(rng), n01(rng)).normalized();
+    const Eigen::Vector4d q = tse3gnc_test::draw<4>(n01, rng).normalized();
     const M3 R = so3::from_quaternion<double>(q);
     EXPECT_LE(maxabs(so3::exp<double>(so3::log<double>(R)) - R), 2e-15);
     EXPECT_LE(so3::log<double>(R).norm(), M_PI);

@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "test_random.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/gravity/exact_ellipsoid.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
@@ -90,7 +91,7 @@ TEST(SphericalHarmonics, Degree2MatchesDegree2Field) {
   std::normal_distribution<double> g;
   double eu = 0, ea = 0, eh = 0;
   for (int k = 0; k < 200; ++k) {
-    Vec3<double> x(g(rng), g(rng), g(rng));
+    Vec3<double> x = tse3gnc_test::draw<3>(g, rng);
     x *= R * (1.05 + 6.0 * k / 200.0) / x.norm();
     eu = std::max(eu, rel(sh.potential(x), d2.potential(x)));
     ea = std::max(ea, (sh.acceleration(x) - d2.acceleration(x)).norm() / d2.acceleration(x).norm());
@@ -144,7 +145,7 @@ TEST(SphericalHarmonics, DerivativesMatchFiniteDifferences) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g;
   for (int k = 0; k < 20; ++k) {
-    Vec3<double> x(g(rng), g(rng), g(rng));
+    Vec3<double> x = tse3gnc_test::draw<3>(g, rng);
     x *= 300.0 * (1.3 + 0.1 * k) / x.norm();
     const double h = 1e-3 * x.norm();
     Vec3<double> ga;

@@ -168,8 +168,9 @@ TEST(UkfLinear, EqualsKalmanFilter) {
 TEST(UkfStatus, RejectsBadInputAndKeepsState) {
   std::mt19937_64 rng(2);
   LinearModel m;
-  Ukf<LinearModel> ukf(m, LinearModel::State(1, 2, 3, 4), random_spd<4>(rng, 1), random_spd<2>(rng, 0.1),
-                       random_spd<2>(rng, 0.1));
+  const auto Rn = random_spd<2>(rng, 0.1), Qn = random_spd<2>(rng, 0.1);  // R first (see test_random.hpp)
+  const auto P0 = random_spd<4>(rng, 1);
+  Ukf<LinearModel> ukf(m, LinearModel::State(1, 2, 3, 4), P0, Qn, Rn);
   const auto x = ukf.state();
   const auto P = ukf.covariance();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -284,8 +285,9 @@ TEST(UkfSo3, ConsistentThroughPiAndSubtractionDiverges) {
 TEST(UkfAlloc, NoHeapAllocationInPredictOrUpdate) {
   std::mt19937_64 rng(5);
   LinearModel lm;
-  Ukf<LinearModel> lin(lm, LinearModel::State(1, 2, 3, 4), random_spd<4>(rng, 1), random_spd<2>(rng, 0.1),
-                       random_spd<2>(rng, 0.1));
+  const auto Rn = random_spd<2>(rng, 0.1), Qn = random_spd<2>(rng, 0.1);  // R first (see test_random.hpp)
+  const auto P0 = random_spd<4>(rng, 1);
+  Ukf<LinearModel> lin(lm, LinearModel::State(1, 2, 3, 4), P0, Qn, Rn);
   So3Model sm;
   Ukf<So3Model> att(sm, Eigen::Matrix3d::Identity(), 1e-2 * Eigen::Matrix3d::Identity(),
                     1e-4 * Eigen::Matrix3d::Identity(), 1e-3 * Eigen::Matrix3d::Identity());
