@@ -7,13 +7,13 @@ JOBS ?= 2
 CPP_BUILD := build/cpp
 BENCH_BUILD := build/bench-cpp
 SAN_BUILD := build/san
-APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format
+APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev
 
 .PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
-	   || ! command -v clang-format >/dev/null; then \
+	   || ! command -v clang-format >/dev/null || ! command -v clang++-14 >/dev/null; then \
 	  echo "== installing $(APT_PKGS)"; \
 	  export DEBIAN_FRONTEND=noninteractive; apt-get update -qq && apt-get install -y -qq $(APT_PKGS); \
 	fi
@@ -51,11 +51,14 @@ cpp-test: cpp
 # the test (-fno-sanitize-recover=all; leaks included). TSE3GNC_TEST_SCALE=SAN_SCALE shortens the few long
 # Monte Carlo and soak loops (tests/cpp/test_scale.hpp), which run ~10x slower here; `make cpp-test` runs
 # them at full scale. SAN_TESTS (a regex on the test file names, e.g. '^test_(so3|se3)$$') builds a subset.
+# SAN_CXX: clang builds this suite with about 2/3 of the CPU time GCC takes (docs/benchmarks.md, "Test-suite
+# cost"); `make sanitize SAN_CXX=g++` runs it with GCC's sanitizers (also clean).
 SAN_TESTS ?=
 SAN_SCALE ?= 0.05
+SAN_CXX ?= clang++-14
 san: sysdeps
-	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-g1" \
-	      -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
+	      -DCMAKE_CXX_FLAGS_DEBUG="-g1" -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
 	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' >/dev/null
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 
