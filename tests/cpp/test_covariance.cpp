@@ -157,3 +157,32 @@ TEST(Covariance, NonPositiveDiagonalFallsBackToTheEigenvalueFloor) {
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat12>(P).eigenvalues().minCoeff(), 0.0);
   EXPECT_TRUE(P.allFinite());
 }
+
+TEST(Covariance, InnovationNisIsTheQuadraticFormAndNeverNaN) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n01;
+  Vec12 sigma;
+  for (int i = 0; i < 12; ++i) sigma(i) = std::pow(10.0, 3 * n01(rng));
+  const Mat12 S = random_spd(rng, sigma);
+  const Eigen::LLT<Mat12> llt(S);
+  double worst = 0;
+  for (int k = 0; k < 100; ++k) {
+    Vec12 r;
+    for (int i = 0; i < 12; ++i) r(i) = n01(rng) * sigma(i);
+    const double ref = r.dot(llt.solve(r));
+    worst = std::max(worst, std::abs(tse3gnc::filter::innovation_nis(llt, r) - ref) / ref);
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_EQ(tse3gnc::filter::innovation_nis(llt, Vec12(Vec12::Zero())), 0.0);
+  // An absurd but finite innovation (a sensor's +-1e308): the quadratic form overflows to inf - inf = NaN,
+  // the NIS saturates to +inf (or a huge finite value), so a gate rejects it.
+  Vec12 r = Vec12::Constant(1e-16);
+  r(2) = 1e308;
+  r(8) = -1e308;
+  r(5) = 1e16;
+  const double naive = r.dot(llt.solve(r));
+  const double nis = tse3gnc::filter::innovation_nis(llt, r);
+  std::printf("absurd innovation: r . S^-1 r = %g, innovation_nis = %g\n", naive, nis);
+  EXPECT_FALSE(std::isnan(nis));
+  EXPECT_GT(nis, 1e300);
+}

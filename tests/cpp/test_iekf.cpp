@@ -254,6 +254,12 @@ TEST(Iekf, StatusesAndNoHeapAllocation) {
   Vec12<double> z = m.predict_measurement(bennu_x0());
   z(4) += 50 * std::sqrt(f.covariance()(4, 4) + 25);
   EXPECT_EQ(f.update(z).status, Status::gated);
+  Vec12<double> absurd = z;  // finite but absurd (found by the hypothesis suite): gated, NIS never NaN
+  absurd(4) = 1e308;  // position and velocity rows (an absurd rotation vector is rejected: NaN residual)
+  absurd(10) = -1e308;
+  const auto ra = f.update(absurd);
+  EXPECT_EQ(ra.status, Status::gated);
+  EXPECT_FALSE(std::isnan(ra.nis));
   f.set_gate(0);
   EXPECT_EQ(allocations_over_steps(f, m.predict_measurement(bennu_x0())), 0);
 }

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <utility>
 
@@ -65,6 +66,21 @@ inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_ab
   P = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
   symmetrize(P);
   return true;
+}
+
+/// NIS r^T S^-1 r from the Cholesky factor of S = L L^T, as |L^-1 (r / m)|^2 m^2 with m = max |r_i|: a sum
+/// of squares of bounded terms, so an absurd (but finite) innovation gives a large NIS or +inf, never the
+/// NaN that r . S^-1 r can give (inf - inf) when its terms overflow.
+template <class LLT, class Vec>
+inline typename Vec::Scalar innovation_nis(const LLT& llt, const Vec& r) noexcept {
+  using S = typename Vec::Scalar;
+  const S m = r.cwiseAbs().maxCoeff();
+  if (!(m > S(0))) return S(0);
+  Vec w = r / m;
+  llt.matrixL().solveInPlace(w);
+  const S q = w.squaredNorm();
+  const S nis = q * m * m;
+  return nis >= S(0) ? nis : std::numeric_limits<S>::infinity();  // NaN only from overflow: saturate
 }
 
 namespace detail {

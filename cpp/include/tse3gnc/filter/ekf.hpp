@@ -135,7 +135,7 @@ class Ekf {
       res.status = Status::rejected;
       return res;
     }
-    res.nis = res.residual.dot(lzz.solve(res.residual));
+    res.nis = innovation_nis(lzz, res.residual);
     if (opt_.gate > S(0) && !(res.nis <= opt_.gate)) {
       res.status = Status::gated;
       return res;
