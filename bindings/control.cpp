@@ -272,6 +272,12 @@ void bind_control(pybind11::module_ m) {
       [](py::handle eps_R, py::handle a) {
         const Mat3<D> Q = rotation(eps_R, "eps_R");
         const Vec3<D> av = vec3(a, "a");
+        // Phi = tr(A (I - Q)) <= 2 (a1 + a2 + a3): positive weights (a Morse function with its minimum at
+        // I) bounded so that Phi and s stay finite.
+        for (int i = 0; i < 3; ++i)
+          if (!(av(i) > 0 && av(i) <= 1e300))
+            throw py::value_error("argument 'a' must be 3 positive weights, each at most 1e300, got a[" +
+                                  std::to_string(i) + "] = " + std::to_string(av(i)));
         const Vec3<D> s = control::morse_gradient<D>(Q, av);
         return py::make_tuple(control::morse_potential<D>(Q, av), Array({3}, s.data()));
       },

@@ -61,7 +61,8 @@ def _reference(ref: Any) -> tuple[Any, Any, Any, Any, Any, Any]:
 
 
 def morse(eps_R: Any, a: Any = (1.2, 1.1, 1.0)) -> tuple[float, np.ndarray]:
-    """(Phi, s): the Morse potential tr(A (I - eps_R)) and its gradient s(eps_R) (Eq. 55)."""
+    """(Phi, s): the Morse potential tr(A (I - eps_R)) and its gradient s(eps_R) (Eq. 55). a: 3 positive
+    weights (each at most 1e300); the controller itself requires a1 > a2 > a3 >= 1."""
     return _c.morse(eps_R, a)
 
 

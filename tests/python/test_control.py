@@ -132,6 +132,17 @@ def test_morse_gradient_fd():
     assert phi > 0
 
 
+def test_morse_weights_are_validated():
+    # Found by the hypothesis suite: a = (-1e308, 5e-324, 1e16) returned Phi = -inf. Weights must be positive
+    # (a Morse function with its minimum at I) and bounded so that Phi and s are finite.
+    Q = Rotation.random(random_state=rng).as_matrix()
+    for bad in ([-1e308, 5e-324, 1e16], [1.0, 0.0, 1.0], [1.0, 2e300, 1.0], [1.0, np.nan, 1.0]):
+        with pytest.raises(ValueError, match="'a'"):
+            control.morse(Q, bad)
+    phi, s = control.morse(Q, [1e300, 5e-324, 1.0])
+    assert np.isfinite(phi) and np.all(np.isfinite(s))
+
+
 @pytest.mark.parametrize("seq", ["xyz", "zyx", "xzx", "XYZ", "ZYX", "ZXZ", "yzy"])
 def test_euler_matches_scipy(seq):
     ang = rng.uniform(-3, 3, size=3)
