@@ -9,7 +9,7 @@ BENCH_BUILD := build/bench-cpp
 SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev
 
-.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
+.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean stubs stubs-check
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
@@ -24,7 +24,7 @@ $(VENV)/.stamp: pyproject.toml
 	$(VPY) -m pip install -q --upgrade pip
 	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20"
 	$(VPY) -m pip install -q numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" \
-	    pytest hypothesis scipy mpmath ruff mypy
+	    pytest hypothesis scipy mpmath ruff mypy pybind11-stubgen
 	@touch $@
 
 venv: $(VENV)/.stamp
@@ -87,10 +87,20 @@ demo: py
 bench: bench-cpp py
 	$(VPY) cpp/bench/run_benchmarks.py --build $(BENCH_BUILD) --out build/bench
 
-lint: sysdeps venv
+lint: sysdeps venv stubs-check
 	clang-format --dry-run -Werror $$(git ls-files '*.hpp' '*.cpp')
 	$(VENV)/bin/ruff check python tests/python cpp/bench
 	$(VENV)/bin/ruff format --check python tests/python cpp/bench
+
+# Type stubs of the compiled module, generated from it (pybind11-stubgen), never written by hand:
+# `make stubs` after changing bindings/, committed; `make lint` regenerates them and fails on a difference.
+STUBGEN = $(VPY) -m pybind11_stubgen tse3gnc._core --numpy-array-wrap-with-annotated
+stubs: py
+	rm -rf python/tse3gnc/_core && $(STUBGEN) -o python
+stubs-check: py
+	rm -rf build/stubs && $(STUBGEN) -o build/stubs
+	diff -ru python/tse3gnc/_core build/stubs/tse3gnc/_core || \
+	  { echo "stubs are stale: run make stubs and commit python/tse3gnc/_core"; exit 1; }
 
 clean:
 	rm -rf build

@@ -117,19 +117,14 @@ inline Mat3<double> mat3(py::handle obj, const char* name) {
   return fixed<3, 3>(obj, name);
 }
 
-/// True if R is a rotation within tol (orthogonality and determinant).
-inline bool is_rotation(const Mat3<double>& R, double tol = 1e-6) {
-  return (R.transpose() * R - Mat3<double>::Identity()).cwiseAbs().maxCoeff() <= tol &&
-         std::abs(R.determinant() - 1.0) <= tol;
-}
-
-inline Mat3<double> rotation(py::handle obj, const char* name, double tol = 1e-6) {
+/// The one rotation check (so3::is_rotation, kRotationTol = 1e-6). A matrix accepted within 1e-6 that is not
+/// orthonormal to round-off is replaced by its polar factor, so that states built from it stay on SO(3) to
+/// 1e-15 rather than carrying the caller's 1e-6.
+inline Mat3<double> rotation(py::handle obj, const char* name) {
   Mat3<double> R = mat3(obj, name);
-  if (!is_rotation(R, tol))
+  if (!so3::is_rotation(R))
     throw py::value_error(std::string("argument '") + name +
                           "' must be a rotation matrix (R^T R = I and det R = 1 within 1e-6)");
-  // Accepted within 1e-6; one that is not orthonormal to round-off is replaced by its polar factor, so that
-  // states built from it stay on SO(3) to 1e-15 rather than carrying the caller's 1e-6.
   if ((R.transpose() * R - Mat3<double>::Identity()).cwiseAbs().maxCoeff() > 1e-13)
     return so3::project<double>(R);
   return R;

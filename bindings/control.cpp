@@ -73,7 +73,7 @@ Array out_like(const Batch* lead, py::ssize_t drop, std::vector<py::ssize_t> tra
 }
 
 void check_rotation(const Mat3<D>& R, const char* name) {
-  if (!is_rotation(R))
+  if (!so3::is_rotation(R))
     throw py::value_error(std::string("argument '") + name +
                           "' must hold rotation matrices (R^T R = I and det R = 1 within 1e-6)");
 }
@@ -197,6 +197,36 @@ py::dict reference_dict(const Batch* lead, int drop, py::ssize_t n,
 }  // namespace
 
 void bind_control(pybind11::module_ m) {
+  py::enum_<control::TranslationFrame>(m, "TranslationFrame", "Frame of the translational tracking law.")
+      .value("inertial", control::TranslationFrame::inertial)
+      .value("literal", control::TranslationFrame::literal)
+      .value("body", control::TranslationFrame::body);
+  py::enum_<control::Saturation>(m, "Saturation", "Force and torque limits: by norm or per axis.")
+      .value("norm", control::Saturation::by_norm)
+      .value("per_axis", control::Saturation::per_axis);
+  using Gains = control::TrackingGains<D>;
+  py::class_<Gains>(m, "TrackingGains",
+                    "Gains k11, k12, k21, k22, kappa > 0 and Morse weights a1 > a2 > a3 >= 1.")
+      .def(py::init<>())
+      .def_readwrite("k11", &Gains::k11)
+      .def_readwrite("k12", &Gains::k12)
+      .def_readwrite("k21", &Gains::k21)
+      .def_readwrite("k22", &Gains::k22)
+      .def_readwrite("kappa", &Gains::kappa)
+      .def_readwrite("a1", &Gains::a1)
+      .def_readwrite("a2", &Gains::a2)
+      .def_readwrite("a3", &Gains::a3)
+      .def("valid", &Gains::valid);
+  using Opts = control::TrackingOptions<D>;
+  py::class_<Opts>(m, "TrackingOptions", "Options of the tracking law (frame, compensation, limits).")
+      .def(py::init<>())
+      .def_readwrite("frame", &Opts::frame)
+      .def_readwrite("gravity_compensation", &Opts::gravity_compensation)
+      .def_readwrite("feedforward", &Opts::feedforward)
+      .def_readwrite("max_force", &Opts::max_force)
+      .def_readwrite("max_torque", &Opts::max_torque)
+      .def_readwrite("saturation", &Opts::saturation);
+
   using Ctl = control::TrackingController<D>;
   py::class_<Ctl>(m, "TrackingController",
                   "Geometric tracking controller on TSE(3) (paper Eq. 51-56, DESIGN.md section 7).")

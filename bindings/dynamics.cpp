@@ -2,6 +2,7 @@
 // wrench on the extended spacecraft (Eq. 17-20 corrected), the rigid body (Eq. 11-12) and the integrators.
 // Numpy in and out, batched over leading dimensions; every argument is validated here and a bad one is a
 // ValueError (TypeError for a non-numeric array) naming it.
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -238,7 +239,7 @@ RigidBody<double> make_body(double mass, py::handle inertia, const char* mass_na
 void require_rotations(const Array& R, py::ssize_t n, const char* name) {
   for (py::ssize_t i = 0; i < n; ++i) {
     const Mat3<double> Ri = Eigen::Map<const RowMat3>(R.data() + 9 * i);
-    if (!py_detail::is_rotation(Ri))
+    if (!so3::is_rotation(Ri))
       throw py::value_error(std::string("argument '") + name + "'" + at_index(R, i, 2) +
                             " must be a rotation matrix (R^T R = I and det R = 1 within 1e-6)");
   }
@@ -571,6 +572,38 @@ void bind_dynamics(py::module_ m) {
             b.J = Eigen::Map<const Mat3<double>>(J.data());
             return b;
           }));
+
+  py::class_<State<double>>(
+      m, "State",
+      "A state on TSE(3): R (3, 3) S to N, r (3,) in N [m], omega (3,) [rad/s] and v (3,) "
+      "[m/s] in S.")
+      .def(py::init<>())
+      .def_readwrite("R", &State<double>::R)
+      .def_readwrite("r", &State<double>::r)
+      .def_readwrite("omega", &State<double>::omega)
+      .def_readwrite("v", &State<double>::v);
+  py::enum_<dynamics::Method>(m, "Method",
+                              "Integrator: 'lgvi' (variational) or 'rkmk4' (Runge-Kutta-Munthe-Kaas).")
+      .value("lgvi", dynamics::Method::lgvi)
+      .value("rkmk4", dynamics::Method::rkmk4);
+  m.def(
+      "check_body",
+      [](double mass, py::handle inertia) -> py::object {
+        RigidBody<double> b;
+        b.mass = mass;
+        Array a = py_detail::to_array(inertia, "inertia");
+        if (a.ndim() == 1 && a.shape(0) == 3)
+          b.J = Eigen::Map<const Vec3<double>>(a.data()).asDiagonal();
+        else if (a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3)
+          b.J = Eigen::Map<const RowMat3>(a.data());
+        else
+          throw py::value_error("argument 'inertia' must have shape (3, 3) or (3,)");
+        const dynamics::BodyCheck c = dynamics::check_body(b);
+        if (c == dynamics::BodyCheck::ok) return py::none();
+        return py::str(dynamics::to_string(c));
+      },
+      py::arg("mass"), py::arg("inertia"),
+      "The mass-property check every caller uses (dynamics::check_body): None if valid, else what is wrong.");
 
   m.def(
       "twist_rate",

@@ -212,7 +212,7 @@ Array batch_wrench(const Model& model, py::handle R_obj, py::handle s_obj, doubl
         py_detail::shape_str(s));
   for (py::ssize_t i = 0; i < n; ++i) {
     const Mat3<double> Ri = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data() + 9 * i);
-    if (!py_detail::is_rotation(Ri))
+    if (!so3::is_rotation(Ri))
       throw py::value_error("argument 'R' must hold rotation matrices (R^T R = I, det R = 1 within 1e-6)");
     const Eigen::Map<const Vec3<double>> si(s.data() + (s.ndim() == 1 ? 0 : 3 * i));
     if (!(si.norm() > 0)) throw py::value_error("argument 'sun_dir' must be non-zero");

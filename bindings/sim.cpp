@@ -1,24 +1,27 @@
-// Bindings of the closed loop: tse3gnc._core.sim.ClosedLoop(config: dict).
+// Bindings of the closed loop: tse3gnc._core.sim.ClosedLoopConfig (the C++ struct of sim/config.hpp, bound
+// field by field), its enums, and ClosedLoop(config), which runs the loop with the filter config.filter.
 //
-// The configuration is the flat SI dictionary built by tse3gnc.run.sim_config (keys documented there and
-// in the README). Each key is validated here too, with errors naming the key.
+// The configuration is range-checked in one place, sim::first_invalid (sim/config.hpp): ClosedLoop raises
+// ValueError("config.<field>[: element k]: expected <form>") for the first offending field, and
+// ClosedLoopConfig.first_invalid() returns (field, index, expected) or None for the scenario loader, which
+// names the TOML key (python/tse3gnc/scenario.py).
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <string>
+#include <variant>
 
 #include "bindings.hpp"
 #include "common.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
-#include "tse3gnc/dynamics/gravity/polyhedron.hpp"
-#include "tse3gnc/dynamics/gravity/sh_file.hpp"
 #include "tse3gnc/filter/ekf.hpp"
 #include "tse3gnc/filter/iekf.hpp"
 #include "tse3gnc/sim/closed_loop.hpp"
+#include "tse3gnc/sim/config.hpp"
 
 namespace tse3gnc {
 namespace {
@@ -26,429 +29,359 @@ namespace {
 namespace py = pybind11;
 using py_detail::Array;
 using Field = gravity::Model<double>;
-using Loop = sim::ClosedLoop<Field>;                    // UKF navigation (the paper's)
-using LoopEkf = sim::ClosedLoop<Field, filter::Ekf>;    // Lie-group EKF baseline
-using LoopIekf = sim::ClosedLoop<Field, filter::Iekf>;  // invariant EKF baseline
 using Config = sim::ClosedLoopConfig<Field>;
+template <template <class> class F>
+using Loop = sim::ClosedLoop<Field, F>;
 
-std::string key_name(const char* k) {
-  return std::string("config['") + k + "']";
-}
-
-py::handle need(const py::dict& d, const char* k) {
-  if (!d.contains(k)) throw py::value_error(key_name(k) + ": missing");
-  return d[k];
-}
-
-double get_float(const py::dict& d, const char* k) {
-  try {
-    const double x = need(d, k).cast<double>();
-    if (std::isnan(x)) throw py::value_error(key_name(k) + ": must not be NaN");
-    return x;
-  } catch (py::cast_error&) {
-    throw py::value_error(key_name(k) + ": expected a number");
-  }
-}
-
-double get_float_or(const py::dict& d, const char* k, double def) {
-  return d.contains(k) ? get_float(d, k) : def;
-}
-
-double get_positive(const py::dict& d, const char* k) {
-  const double x = get_float(d, k);
-  if (!(x > 0) || !std::isfinite(x)) throw py::value_error(key_name(k) + ": expected a finite number > 0");
-  return x;
-}
-
-bool get_bool_or(const py::dict& d, const char* k, bool def) {
-  if (!d.contains(k)) return def;
-  try {
-    return d[k].cast<bool>();
-  } catch (py::cast_error&) {
-    throw py::value_error(key_name(k) + ": expected true or false");
-  }
-}
-
-std::string get_str(const py::dict& d, const char* k, const std::string& def = "") {
-  if (!d.contains(k)) {
-    if (def.empty()) throw py::value_error(key_name(k) + ": missing");
-    return def;
-  }
-  try {
-    return d[k].cast<std::string>();
-  } catch (py::cast_error&) {
-    throw py::value_error(key_name(k) + ": expected a string");
-  }
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> get_vec(const py::dict& d, const char* k) {
-  const std::string name = key_name(k);
-  return py_detail::fixed<N, 1>(need(d, k), name.c_str());
-}
-
-Mat3<double> get_mat3(const py::dict& d, const char* k) {
-  const std::string name = key_name(k);
-  return py_detail::mat3(need(d, k), name.c_str());
-}
-
-Mat3<double> get_rotation(const py::dict& d, const char* k) {
-  const std::string name = key_name(k);
-  return py_detail::rotation(need(d, k), name.c_str());
-}
-
-RigidBody<double> make_body(double mass, const Mat3<double>& J, const char* what) {
-  if (!(mass > 0) || !std::isfinite(mass))
-    throw py::value_error(std::string(what) + " mass: expected a finite number > 0");
-  if ((J - J.transpose()).cwiseAbs().maxCoeff() > 1e-9 * J.cwiseAbs().maxCoeff())
-    throw py::value_error(std::string(what) + " inertia: expected a symmetric matrix");
-  Eigen::SelfAdjointEigenSolver<Mat3<double>> es(J);
-  const Vec3<double> ev = es.eigenvalues();
-  if (!(ev(0) > 0))
-    throw py::value_error(std::string(what) + " inertia: expected a positive-definite matrix");
-  if (ev(0) + ev(1) < ev(2) * (1 - 1e-12))
-    throw py::value_error(std::string(what) + " inertia: principal moments violate J1 + J2 >= J3");
-  RigidBody<double> b;
-  b.mass = mass;
-  b.J = J;
-  return b;
-}
-
-Field make_field(const py::dict& g, double mu_override, double c20_scale, double c22_scale) {
-  const std::string model = get_str(g, "model");
-  const double mu = std::isfinite(mu_override) ? mu_override : get_positive(g, "mu");
-  if (model == "point_mass") return gravity::PointMass<double>(mu);
-  if (model == "degree2")
-    return gravity::Degree2<double>(mu, c20_scale * get_float(g, "c20"), c22_scale * get_float(g, "c22"),
-                                    get_positive(g, "r_ref"));
-  if (model == "exact_ellipsoid")
-    return gravity::ExactEllipsoid<double>(mu, get_positive(g, "a"), get_positive(g, "b"),
-                                           get_positive(g, "c"));
-  // File-based fields (issue 9): construction-time I/O; a bad file is a ValueError naming it.
-  if (model == "polyhedron" || model == "spherical_harmonics") {
-    const std::string path = get_str(g, "file");
-    try {
-      if (model == "polyhedron") return gravity::load_polyhedron<double>(path, mu);
-      return gravity::load_spherical_harmonics<double>(path);  // mu and r_ref from the file
-    } catch (const std::exception& e) {
-      throw py::value_error(std::string("config['gravity']['file']: ") + e.what());
-    }
-  }
-  throw py::value_error(
-      "config['gravity']['model']: expected 'point_mass', 'degree2', 'exact_ellipsoid', "
-      "'spherical_harmonics' or "
-      "'polyhedron', got '" +
-      model + "'");
-}
-
-Config make_config(const py::dict& d) {
-  Config c;
-  c.seed = static_cast<std::uint64_t>(need(d, "seed").cast<long long>());
-  c.duration = get_positive(d, "duration");
-  c.truth_dt = get_positive(d, "truth_dt");
-  c.filter_dt = get_positive(d, "filter_dt");
-  const double ratio = c.filter_dt / c.truth_dt;
-  if (std::abs(ratio - std::round(ratio)) > 1e-6 * ratio || std::round(ratio) < 1)
-    throw py::value_error("config['filter_dt']: expected a whole multiple of config['truth_dt']");
-  c.body = make_body(get_positive(d, "mass"), get_mat3(d, "inertia"), "config['mass'/'inertia']:");
-  c.spin_rate = get_float(d, "spin_rate");
-  if (!py::isinstance<py::dict>(need(d, "gravity")))
-    throw py::value_error("config['gravity']: expected a dict");
-  const py::dict g = d["gravity"].cast<py::dict>();
-  c.field = make_field(g, std::numeric_limits<double>::quiet_NaN(), 1.0, 1.0);
-  c.truth_body = c.body;
-  c.truth_field = c.field;
-  if (d.contains("truth") && !d["truth"].is_none()) {
-    const py::dict t = d["truth"].cast<py::dict>();
-    const double m = t.contains("mass") ? get_positive(t, "mass") : c.body.mass;
-    const Mat3<double> J = t.contains("inertia") ? get_mat3(t, "inertia") : c.body.J;
-    c.truth_body = make_body(m, J, "config['truth']:");
-    const double mu = t.contains("mu") ? get_positive(t, "mu") : std::numeric_limits<double>::quiet_NaN();
-    const double s20 = t.contains("c20") ? get_float(t, "c20") / get_float(g, "c20") : 1.0;
-    const double s22 = t.contains("c22") ? get_float(t, "c22") / get_float(g, "c22") : 1.0;
-    c.truth_field = make_field(g, mu, s20, s22);
-  }
-  if (g.contains("a") && g.contains("b") && g.contains("c"))
-    c.surface_semi_axes = Vec3<double>(get_positive(g, "a"), get_positive(g, "b"), get_positive(g, "c"));
-  c.stop_on_collision = get_bool_or(d, "stop_on_collision", true);
-  c.x0.R = get_rotation(d, "R0");
-  c.x0.r = get_vec<3>(d, "r0");
-  c.x0.omega = get_vec<3>(d, "omega0");
-  c.x0.v = get_vec<3>(d, "v0");
-  const std::string nav = get_str(d, "nav", "ukf");
-  if (nav != "ukf" && nav != "truth") throw py::value_error("config['nav']: expected 'ukf' or 'truth'");
-  c.nav = nav == "ukf" ? sim::Nav::ukf : sim::Nav::truth;
-  c.P0_sigma = get_vec<12>(d, "P0_sigma");
-  c.Q_sigma = get_vec<12>(d, "Q_sigma");
-  c.R_sigma = get_vec<12>(d, "R_sigma");
-  for (const char* k : {"P0_sigma", "R_sigma"})
-    if (!(get_vec<12>(d, k).minCoeff() > 0)) throw py::value_error(key_name(k) + ": expected 12 numbers > 0");
-  if (!(c.Q_sigma.minCoeff() >= 0)) throw py::value_error(key_name("Q_sigma") + ": expected 12 numbers >= 0");
-  if (d.contains("bias")) c.bias = get_vec<12>(d, "bias");
-  c.truth_process_noise = get_bool_or(d, "truth_process_noise", false);
-  const std::string meas = get_str(d, "measurement", "pose");
-  if (meas != "pose" && meas != "se3_log")
-    throw py::value_error("config['measurement']: expected 'pose' or 'se3_log'");
-  c.measurement = meas == "pose" ? filter::Measurement::pose : filter::Measurement::se3_log;
-  const std::string method = get_str(d, "method", "rkmk4");
-  if (method != "rkmk4" && method != "lgvi")
-    throw py::value_error("config['method']: expected 'rkmk4' or 'lgvi'");
-  c.method = method == "rkmk4" ? dynamics::Method::rkmk4 : dynamics::Method::lgvi;
-  c.substeps = d.contains("substeps") ? d["substeps"].cast<int>() : 1;
-  if (c.substeps < 1) throw py::value_error("config['substeps']: expected an integer >= 1");
-  const double alpha = get_float_or(d, "alpha", 1e-3);
-  if (!(alpha > 0)) throw py::value_error("config['alpha']: expected a number > 0");
-  c.ukf.alpha_state = c.ukf.alpha_noise = c.ukf.alpha_measurement = alpha;
-  c.gate_probability = get_float_or(d, "gate_probability", 0.0);
-  c.reject_stale = get_bool_or(d, "reject_stale", true);
-  c.gate_recovery_after = d.contains("gate_recovery_after") ? d["gate_recovery_after"].cast<int>() : 300;
-  if (c.gate_recovery_after < 0)
-    throw py::value_error("config['gate_recovery_after']: expected an integer >= 0");
-  if (!(c.gate_probability >= 0 && c.gate_probability < 1))
-    throw py::value_error("config['gate_probability']: expected 0 (off) or a number in (0, 1)");
-  auto& f = c.faults;
-  f.dropout_probability = get_float_or(d, "dropout_probability", 0.0);
-  f.outlier_probability = get_float_or(d, "outlier_probability", 0.0);
-  f.outlier_sigma = get_float_or(d, "outlier_sigma", 20.0);
-  f.stuck_start = get_float_or(d, "stuck_start", -1.0);
-  f.stuck_duration = get_float_or(d, "stuck_duration", 0.0);
-  f.burst_start = get_float_or(d, "burst_start", -1.0);
-  f.burst_duration = get_float_or(d, "burst_duration", 0.0);
-  f.burst_factor = get_float_or(d, "burst_factor", 10.0);
-  for (double p : {f.dropout_probability, f.outlier_probability})
-    if (!(p >= 0 && p < 1))
-      throw py::value_error("config['dropout_probability'/'outlier_probability']: expected [0, 1)");
-
-  const Mat3<double> Rref = get_rotation(d, "R_ref");
-  const std::string mode = get_str(d, "guidance_mode", "hover");
-  if (mode == "hover") {
-    guidance::Hover<double> h;
-    h.point = get_vec<3>(d, "hover_point");
-    const std::string fr = get_str(d, "hover_frame", "body");
-    if (fr != "body" && fr != "inertial")
-      throw py::value_error("config['hover_frame']: expected 'body' or 'inertial'");
-    h.frame = fr == "body" ? guidance::PointFrame::body : guidance::PointFrame::inertial;
-    h.spin_rate = c.spin_rate;
-    h.attitude = Rref;
-    c.guidance = h;
-  } else if (mode == "orbit") {
-    const auto el = get_vec<6>(d, "orbit");
-    guidance::KeplerElements<double> k;
-    k.a = el(0);
-    k.e = el(1);
-    k.i = el(2);
-    k.raan = el(3);
-    k.argp = el(4);
-    k.m0 = el(5);
-    const int n = d.contains("orbit_samples") ? d["orbit_samples"].cast<int>() : 3600;
-    const std::string sel = get_str(d, "orbit_selection", "sampled");
-    if (sel != "sampled" && sel != "continuous")
-      throw py::value_error("config['orbit_selection']: expected 'sampled' or 'continuous'");
-    guidance::Orbit<double> o(
-        c.field.mu(), k, n, sel == "sampled" ? guidance::OrbitMode::sampled : guidance::OrbitMode::continuous,
-        Rref);
-    if (!o.valid()) throw py::value_error("config['orbit']: expected a > 0 and 0 <= e < 1");
-    c.guidance = std::move(o);
+/// A bound object of one of the alternatives of a variant (the classes bound in the other binding files).
+template <class Variant, size_t I = 0>
+bool from_py(py::handle h, Variant& out) {
+  if constexpr (I == std::variant_size_v<Variant>) {
+    return false;
   } else {
-    throw py::value_error("config['guidance_mode']: expected 'hover' or 'orbit'");
-  }
-
-  const auto gains = get_vec<5>(d, "gains");
-  const auto a = get_vec<3>(d, "morse_a");
-  c.gains.k11 = gains(0);
-  c.gains.k12 = gains(1);
-  c.gains.k21 = gains(2);
-  c.gains.k22 = gains(3);
-  c.gains.kappa = gains(4);
-  c.gains.a1 = a(0);
-  c.gains.a2 = a(1);
-  c.gains.a3 = a(2);
-  if (!c.gains.valid())
-    throw py::value_error(
-        "config['gains'/'morse_a']: expected k11, k12, k21, k22, kappa > 0 and a1 > a2 > a3 >= 1");
-  const std::string cf = get_str(d, "control_frame", "inertial");
-  if (cf == "inertial")
-    c.control.frame = control::TranslationFrame::inertial;
-  else if (cf == "literal")
-    c.control.frame = control::TranslationFrame::literal;
-  else if (cf == "body")
-    c.control.frame = control::TranslationFrame::body;
-  else
-    throw py::value_error("config['control_frame']: expected 'inertial', 'literal' or 'body'");
-  c.control.gravity_compensation = get_bool_or(d, "gravity_compensation", false);
-  c.control.feedforward = get_bool_or(d, "feedforward", false);
-  c.control.max_force = get_float_or(d, "max_force", std::numeric_limits<double>::infinity());
-  c.control.max_torque = get_float_or(d, "max_torque", std::numeric_limits<double>::infinity());
-  if (!(c.control.max_force > 0) || !(c.control.max_torque > 0))
-    throw py::value_error("config['max_force'/'max_torque']: expected numbers > 0 (inf: no limit)");
-  const std::string sat = get_str(d, "saturation", "norm");
-  if (sat != "norm" && sat != "per_axis")
-    throw py::value_error("config['saturation']: expected 'norm' or 'per_axis'");
-  c.control.saturation = sat == "norm" ? control::Saturation::by_norm : control::Saturation::per_axis;
-  const std::string srp_model = get_str(d, "srp_model", "none");
-  try {
-    if (srp_model == "cannonball") {
-      c.srp = srp::Cannonball<double>(get_positive(d, "srp_area"), get_float(d, "srp_cr"));
-    } else if (srp_model == "box") {
-      const auto L = get_vec<3>(d, "srp_size");
-      c.srp = srp::box_plates<double>(L(0), L(1), L(2), get_float(d, "srp_specular"),
-                                      get_float(d, "srp_diffuse"));
-    } else if (srp_model != "none") {
-      throw py::value_error("config['srp_model']: expected 'none', 'cannonball' or 'box'");
+    using T = std::variant_alternative_t<I, Variant>;
+    if constexpr (std::is_same_v<T, std::monostate>) {
+      if (h.is_none()) {
+        out = std::monostate{};
+        return true;
+      }
+    } else if (py::isinstance<T>(h)) {
+      out = h.cast<T>();
+      return true;
     }
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(std::string("config['srp_*']: ") + e.what());
+    return from_py<Variant, I + 1>(h, out);
   }
-  if (srp_model != "none") {
-    c.sun_direction_N = get_vec<3>(d, "sun_direction");
-    if (!(c.sun_direction_N.norm() > 0))
-      throw py::value_error("config['sun_direction']: expected a non-zero vector");
-    c.sun_distance = get_positive(d, "sun_distance");
-  }
-  return c;
 }
 
-Array rows(const std::vector<double>& v, int n, std::vector<py::ssize_t> trailing) {
+template <class Variant>
+py::object to_py(const Variant& v) {
+  return std::visit(
+      [](const auto& x) -> py::object {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, std::monostate>)
+          return py::none();
+        else
+          return py::cast(x);
+      },
+      v);
+}
+
+Field field_arg(py::handle h, const char* name) {
+  gravity::Fields<double> v;
+  if (!from_py(h, v))
+    throw py::type_error(std::string("config.") + name +
+                         ": expected a gravity field (tse3gnc.gravity PointMass, Degree2, ExactEllipsoid, "
+                         "SphericalHarmonics or Polyhedron)");
+  return std::visit([](const auto& f) { return Field(f); }, v);
+}
+
+Mat3<double> inertia_arg(py::handle obj) {
+  Array a = py_detail::to_array(obj, "inertia");  // refuses a complex array (TypeError)
+  if (a.ndim() == 1 && a.shape(0) == 3) return Eigen::Map<const Vec3<double>>(a.data()).asDiagonal();
+  if (a.ndim() == 2 && a.shape(0) == 3 && a.shape(1) == 3)
+    return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(a.data());
+  throw py::value_error("argument 'inertia' must have shape (3, 3) or (3,), got " + py_detail::shape_str(a));
+}
+
+std::string invalid_message(const sim::Invalid& e) {
+  std::string s = std::string("config.") + e.field;
+  if (e.index >= 0) s += "[" + std::to_string(e.index) + "]";
+  return s + ": expected " + e.expected;
+}
+
+Array rows(const double* p, py::ssize_t n, std::vector<py::ssize_t> trailing) {
   std::vector<py::ssize_t> shape{n};
-  shape.insert(shape.end(), trailing.begin(), trailing.end());
-  Array out(shape);
   py::ssize_t w = 1;
-  for (auto t : trailing) w *= t;
-  std::copy(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n * w), out.mutable_data());
+  for (auto t : trailing) {
+    shape.push_back(t);
+    w *= t;
+  }
+  Array out(shape);
+  std::copy(p, p + n * w, out.mutable_data());
   return out;
 }
+
+/// (n, 3, 3) row-major rotation matrices and their rotation vectors of a record's attitudes.
+template <class Get>
+void put_attitude(py::dict& out, const std::string& who, py::ssize_t n, Get R_at) {
+  Array R({n, py::ssize_t(3), py::ssize_t(3)});
+  Array th({n, py::ssize_t(3)});
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const Mat3<double>& M = R_at(i);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) R.mutable_data()[9 * i + 3 * a + b] = M(a, b);
+    const Vec3<double> t = so3::log<double>(M);
+    for (int a = 0; a < 3; ++a) th.mutable_data()[3 * i + a] = t(a);
+  }
+  out[(who + "_R").c_str()] = R;
+  out[(who + "_theta").c_str()] = th;
+}
+
+template <class Get>
+Array vectors(py::ssize_t n, Get v_at) {
+  using V = std::decay_t<decltype(v_at(0))>;
+  constexpr int W = V::RowsAtCompileTime;
+  Array out({n, py::ssize_t(W)});
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (int k = 0; k < W; ++k) out.mutable_data()[W * i + k] = v_at(i)(k);
+  return out;
+}
+
+/// The loop with the filter of config.filter, behind one Python class.
+class AnyLoop {
+ public:
+  explicit AnyLoop(const Config& c) {
+    if (const sim::Invalid e = sim::first_invalid(c)) throw py::value_error(invalid_message(e));
+    switch (c.filter) {
+      case sim::FilterType::ukf:
+        v_ = std::make_unique<Loop<filter::Ukf>>(c);
+        break;
+      case sim::FilterType::ekf:
+        v_ = std::make_unique<Loop<filter::Ekf>>(c);
+        break;
+      case sim::FilterType::iekf:
+        v_ = std::make_unique<Loop<filter::Iekf>>(c);
+        break;
+    }
+  }
+  template <class Fn>
+  decltype(auto) visit(Fn&& fn) const {
+    return std::visit([&](const auto& p) -> decltype(auto) { return fn(*p); }, v_);
+  }
+  int advance(int n) {
+    return std::visit([n](auto& p) { return p->advance(n); }, v_);
+  }
+
+ private:
+  std::variant<std::unique_ptr<Loop<filter::Ukf>>, std::unique_ptr<Loop<filter::Ekf>>,
+               std::unique_ptr<Loop<filter::Iekf>>>
+      v_;
+};
 
 template <class L>
 py::dict results(const L& loop) {
   const auto& r = loop.record();
-  const int n = loop.samples();
+  const auto n = static_cast<py::ssize_t>(loop.samples());
   py::dict out;
-  out["t"] = rows(r.t, n, {});
-  // States: R (9), r, omega, v.
-  for (const auto& [name, src] : {std::pair<const char*, const std::vector<double>*>{"true", &r.true_state},
-                                  std::pair<const char*, const std::vector<double>*>{"est", &r.est_state}}) {
-    Array R({static_cast<py::ssize_t>(n), py::ssize_t(3), py::ssize_t(3)});
-    Array th({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-    Array pos({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-    Array om({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-    Array vel({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-    for (int i = 0; i < n; ++i) {
-      const double* p = &(*src)[static_cast<size_t>(i) * L::kStateWidth];
-      Mat3<double> M;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) {
-          M(a, b) = p[3 * a + b];
-          R.mutable_data()[9 * i + 3 * a + b] = p[3 * a + b];
-        }
-      const Vec3<double> t = so3::log<double>(M);
-      for (int a = 0; a < 3; ++a) {
-        th.mutable_data()[3 * i + a] = t(a);
-        pos.mutable_data()[3 * i + a] = p[9 + a];
-        om.mutable_data()[3 * i + a] = p[12 + a];
-        vel.mutable_data()[3 * i + a] = p[15 + a];
-      }
-    }
-    const std::string s(name);
-    out[(s + "_R").c_str()] = R;
-    out[(s + "_theta").c_str()] = th;
-    out[(s + "_r").c_str()] = pos;
-    out[(s + "_omega").c_str()] = om;
-    out[(s + "_v").c_str()] = vel;
+  out["t"] = rows(r.t.data(), n, {});
+  using States = std::vector<State<double>>;
+  const std::pair<std::string, const States*> states[2] = {{"true", &r.truth}, {"est", &r.estimate}};
+  for (const auto& p : states) {
+    const std::string& who = p.first;
+    const States& xs = *p.second;
+    put_attitude(out, who, n, [&](py::ssize_t i) -> const Mat3<double>& { return xs[i].R; });
+    out[(who + "_r").c_str()] = vectors(n, [&](py::ssize_t i) { return xs[i].r; });
+    out[(who + "_omega").c_str()] = vectors(n, [&](py::ssize_t i) { return xs[i].omega; });
+    out[(who + "_v").c_str()] = vectors(n, [&](py::ssize_t i) { return xs[i].v; });
   }
-  Array refR({static_cast<py::ssize_t>(n), py::ssize_t(3), py::ssize_t(3)});
-  Array refth({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-  Array refr({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-  Array refv({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-  for (int i = 0; i < n; ++i) {
-    const double* p = &r.ref[static_cast<size_t>(i) * L::kRefWidth];
-    Mat3<double> M;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        M(a, b) = p[3 * a + b];
-        refR.mutable_data()[9 * i + 3 * a + b] = p[3 * a + b];
-      }
-    const Vec3<double> t = so3::log<double>(M);
-    for (int a = 0; a < 3; ++a) {
-      refth.mutable_data()[3 * i + a] = t(a);
-      refr.mutable_data()[3 * i + a] = p[9 + a];
-      refv.mutable_data()[3 * i + a] = p[12 + a];
-    }
-  }
-  out["ref_R"] = refR;
-  out["ref_theta"] = refth;
-  out["ref_r"] = refr;
-  out["ref_v"] = refv;
-  out["meas"] = rows(r.meas, n, {12});
-  Array ok = rows(r.meas_ok, n, {});
-  out["meas_ok"] = ok.attr("astype")("bool");
-  out["sigma"] = rows(r.sigma, n, {12});
-  out["err"] = rows(r.err, n, {12});
-  out["nis"] = rows(r.nis, n, {});
-  out["nees"] = rows(r.nees, n, {});
-  out["filter_status"] = rows(r.status, n, {}).attr("astype")("int8");
-  out["u"] = rows(r.u, n, {6});
-  out["surface_level"] = rows(r.level, n, {});
-  out["track_dist"] = rows(r.track_dist, n, {});
+  put_attitude(out, "ref", n, [&](py::ssize_t i) -> const Mat3<double>& { return r.reference[i].R; });
+  out["ref_r"] = vectors(n, [&](py::ssize_t i) { return r.reference[i].r; });
+  out["ref_v"] = vectors(n, [&](py::ssize_t i) { return r.reference[i].v; });
+  out["meas"] = vectors(n, [&](py::ssize_t i) { return r.meas[i]; });
+  py::array_t<bool> ok(n);
+  for (py::ssize_t i = 0; i < n; ++i) ok.mutable_data()[i] = r.meas_ok[i] != 0;
+  out["meas_ok"] = ok;
+  out["sigma"] = vectors(n, [&](py::ssize_t i) { return r.sigma[i]; });
+  out["err"] = vectors(n, [&](py::ssize_t i) { return r.err[i]; });
+  out["err_filter"] = vectors(n, [&](py::ssize_t i) { return r.err_filter[i]; });
+  out["nis"] = rows(r.nis.data(), n, {});
+  out["nees"] = rows(r.nees.data(), n, {});
+  py::array_t<std::int8_t> st(n);  // codes of tse3gnc._core.sim.Status
+  for (py::ssize_t i = 0; i < n; ++i) st.mutable_data()[i] = static_cast<std::int8_t>(r.status[i]);
+  out["filter_status"] = st;
+  out["u"] = vectors(n, [&](py::ssize_t i) { return r.u[i]; });
+  out["surface_level"] = rows(r.level.data(), n, {});
+  out["track_dist"] = rows(r.track_dist.data(), n, {});
   out["wall_s"] = loop.wall_seconds();
-  out["termination"] = std::string(sim::to_string(loop.termination()));
+  out["termination"] = loop.termination();
   out["collided"] = loop.collided();
   out["stale_rejected"] = loop.stale_rejected();
   out["gate_recoveries"] = loop.gate_recoveries();
   return out;
 }
 
-template <class L>
-void bind_loop(py::module_ m, const char* name, const char* doc) {
-  py::class_<L>(m, name, doc)
-      .def(py::init([](const py::dict& d) { return std::make_unique<L>(make_config(d)); }), py::arg("config"))
-      .def_property_readonly("steps_total", &L::steps_total)
-      .def_property_readonly("steps_done", &L::steps_done)
-      .def_property_readonly("done", &L::done)
-      .def_property_readonly("collided", &L::collided)
-      .def_property_readonly("termination",
-                             [](const L& l) { return std::string(sim::to_string(l.termination())); })
-      .def_property_readonly("wall_s", &L::wall_seconds)
+Array reference_orbit(const Config& c) {
+  const auto* o = std::get_if<guidance::Orbit<double>>(&c.guidance);
+  if (!o) throw py::value_error("reference_orbit: this run's guidance is not an orbit");
+  const int n = 721;
+  Array out({static_cast<py::ssize_t>(n), py::ssize_t(3)});
+  for (int k = 0; k < n; ++k) {
+    const auto p = o->point_at_eccentric(2.0 * M_PI * k / (n - 1));
+    for (int a = 0; a < 3; ++a) out.mutable_data()[3 * k + a] = p.r(a);
+  }
+  return out;
+}
+
+void bind_enums(py::module_ m) {
+  py::enum_<Status>(m, "Status", "Outcome of a filter or integrator step (tse3gnc::Status, conventions.hpp).")
+      .value("ok", Status::ok)
+      .value("repaired", Status::repaired)
+      .value("rejected", Status::rejected)
+      .value("non_finite_input", Status::non_finite_input)
+      .value("gated", Status::gated)
+      .value("inside_body", Status::inside_body)
+      .value("not_converged", Status::not_converged)
+      .value("invalid_argument", Status::invalid_argument);
+  py::enum_<sim::Nav>(m, "Nav", "What guidance and control see: the filter's estimate or the truth.")
+      .value("estimate", sim::Nav::estimate)
+      .value("truth", sim::Nav::truth);
+  py::enum_<sim::FilterType>(m, "FilterType", "The navigation filter of the loop.")
+      .value("ukf", sim::FilterType::ukf)
+      .value("ekf", sim::FilterType::ekf)
+      .value("iekf", sim::FilterType::iekf);
+  py::enum_<filter::Measurement>(m, "Measurement", "The sensor model (filter/measurement.hpp).")
+      .value("pose", filter::Measurement::pose)
+      .value("se3_log", filter::Measurement::se3_log);
+  py::enum_<sim::Termination>(m, "Termination", "Why a run ended.")
+      .value("running", sim::Termination::running)
+      .value("completed", sim::Termination::completed)
+      .value("truth_failed", sim::Termination::truth_failed)
+      .value("collision", sim::Termination::collision)
+      .value("bad_config", sim::Termination::bad_config);
+}
+
+void bind_config(py::module_ m) {
+  using F = sim::SensorFaults;
+  py::class_<F>(m, "SensorFaults", "Sensor faults at the filter rate; start times < 0 disable a window.")
+      .def(py::init<>())
+      .def_readwrite("dropout_probability", &F::dropout_probability)
+      .def_readwrite("outlier_probability", &F::outlier_probability)
+      .def_readwrite("outlier_sigma", &F::outlier_sigma)
+      .def_readwrite("stuck_start", &F::stuck_start)
+      .def_readwrite("stuck_duration", &F::stuck_duration)
+      .def_readwrite("burst_start", &F::burst_start)
+      .def_readwrite("burst_duration", &F::burst_duration)
+      .def_readwrite("burst_factor", &F::burst_factor);
+
+  // One line per field (sim/config.hpp documents each); SI units throughout.
+  py::class_<Config>(m, "ClosedLoopConfig", "The closed-loop configuration (sim/config.hpp), in SI units.")
+      .def(py::init<>())
+      .def_readwrite("body", &Config::body)
+      .def_property(
+          "field", [](const Config& c) { return to_py(c.field.variant()); },
+          [](Config& c, py::handle f) { c.field = field_arg(f, "field"); })
+      .def_readwrite("spin_rate", &Config::spin_rate)
+      .def_readwrite("truth_body", &Config::truth_body)
       .def(
-          "advance",
-          [](L& l, int n) {
-            if (n < 0) throw py::value_error("argument 'n' must be >= 0");
-            py::gil_scoped_release nogil;
-            return l.advance(n);
+          "set_body",
+          [](Config& c, double mass, py::handle inertia, bool truth_only) {
+            RigidBody<double> b;
+            b.mass = mass;
+            b.J = inertia_arg(inertia);
+            c.truth_body = b;
+            if (!truth_only) c.body = b;
           },
-          py::arg("n"))
-      .def("results", &results<L>)
-      .def("reference_orbit", [](const L& l) {
-        const auto* o = std::get_if<guidance::Orbit<double>>(&l.config().guidance);
-        if (!o) throw py::value_error("reference_orbit: this run's guidance is not an orbit");
-        const int n = 721;
-        Array out({static_cast<py::ssize_t>(n), py::ssize_t(3)});
-        for (int k = 0; k < n; ++k) {
-          const auto p = o->point_at_eccentric(2.0 * M_PI * k / (n - 1));
-          for (int a = 0; a < 3; ++a) out.mutable_data()[3 * k + a] = p.r(a);
-        }
-        return out;
-      });
+          py::arg("mass"), py::arg("inertia"), py::arg("truth_only") = false,
+          "Set body and truth_body (truth_only: truth_body) from a mass and a (3, 3) inertia or (3,) "
+          "principal "
+          "moments, unchecked: first_invalid() and ClosedLoop check them (dynamics::check_body).")
+      .def_property(
+          "truth_field", [](const Config& c) { return to_py(c.truth_field.variant()); },
+          [](Config& c, py::handle f) { c.truth_field = field_arg(f, "truth_field"); })
+      .def_readwrite("x0", &Config::x0)
+      .def_readwrite("duration", &Config::duration)
+      .def_readwrite("truth_dt", &Config::truth_dt)
+      .def_readwrite("filter_dt", &Config::filter_dt)
+      .def_readwrite("nav", &Config::nav)
+      .def_readwrite("filter", &Config::filter)
+      .def_readwrite("P0_sigma", &Config::P0_sigma)
+      .def_readwrite("Q_sigma", &Config::Q_sigma)
+      .def_readwrite("R_sigma", &Config::R_sigma)
+      .def_readwrite("bias", &Config::bias)
+      .def_readwrite("truth_process_noise", &Config::truth_process_noise)
+      .def_readwrite("measurement", &Config::measurement)
+      .def_readwrite("method", &Config::method)
+      .def_readwrite("substeps", &Config::substeps)
+      .def_property(
+          "alpha", [](const Config& c) { return c.ukf.alpha_state; },
+          [](Config& c, double a) { c.ukf.alpha_state = c.ukf.alpha_noise = c.ukf.alpha_measurement = a; },
+          "The UKF's sigma-point spread (state, noise and measurement alike; config.ukf.alpha in errors).")
+      .def_readwrite("gate_probability", &Config::gate_probability)
+      .def_readwrite("reject_stale", &Config::reject_stale)
+      .def_readwrite("gate_recovery_after", &Config::gate_recovery_after)
+      .def_readwrite("faults", &Config::faults)
+      .def_property(
+          "guidance", [](const Config& c) { return to_py(c.guidance); },
+          [](Config& c, py::handle g) {
+            if (!from_py(g, c.guidance))
+              throw py::type_error("config.guidance: expected a tse3gnc._core.control.Hover or Orbit");
+          })
+      .def_readwrite("gains", &Config::gains)
+      .def_readwrite("control", &Config::control)
+      .def_property(
+          "srp", [](const Config& c) { return to_py(c.srp); },
+          [](Config& c, py::handle s) {
+            if (!from_py(s, c.srp))
+              throw py::type_error("config.srp: expected None, an SrpCannonball or SrpPlates");
+          })
+      .def_readwrite("sun_direction_N", &Config::sun_direction_N)
+      .def_readwrite("sun_distance", &Config::sun_distance)
+      .def_readwrite("surface_semi_axes", &Config::surface_semi_axes)
+      .def_readwrite("stop_on_collision", &Config::stop_on_collision)
+      .def_readwrite("seed", &Config::seed)
+      .def(
+          "first_invalid",
+          [](const Config& c) -> py::object {
+            const sim::Invalid e = sim::first_invalid(c);
+            if (!e) return py::none();
+            return py::make_tuple(e.field, e.index, e.expected);
+          },
+          "The first out-of-range field as (field, index, expected), index -1 for a scalar; None if valid.")
+      .def("__copy__", [](const Config& c) { return Config(c); })
+      .def(
+          "__deepcopy__", [](const Config& c, py::dict) { return Config(c); }, py::arg("memo"));
+
+  m.def(
+      "truth_steps_per_filter_step",
+      [](double filter_dt, double truth_dt) { return sim::truth_steps_per_filter_step(filter_dt, truth_dt); },
+      py::arg("filter_dt"), py::arg("truth_dt"),
+      "round(filter_dt / truth_dt) if that is a whole number >= 1 within 1e-9 (relative), else 0.");
 }
 
 }  // namespace
 
 void bind_sim(py::module_ m) {
-  bind_loop<Loop>(m, "ClosedLoop", R"doc(
-The closed loop of DESIGN section 8, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
-sensors, the UKF on TSE(3), guidance and the tracking controller at the filter rate.
+  bind_enums(m);
+  bind_config(m);
+  py::class_<AnyLoop>(m, "ClosedLoop", R"doc(
+The closed loop of docs/design.md, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
+sensors, the navigation filter config.filter (UKF, EKF or invariant EKF on the same model), guidance and the
+tracking controller at the filter rate.
 
-ClosedLoop(config: dict) takes the flat SI dictionary of tse3gnc.run.sim_config. advance(n) runs up to n
-filter steps without the GIL and returns how many ran; results() returns the recorded arrays.
-)doc");
-  bind_loop<LoopEkf>(m, "ClosedLoopEkf", R"doc(
-The same closed loop with the Lie-group EKF (filter/ekf.hpp, analytic Jacobians) in place of the UKF: the
-baseline of issue 9. Same configuration, methods and results as ClosedLoop.
-)doc");
-  bind_loop<LoopIekf>(m, "ClosedLoopIekf", R"doc(
-The same closed loop with the invariant EKF (filter/iekf.hpp: left-invariant SE_2(3) error, invariant pose
-residual) in place of the UKF. Same configuration, methods and results as ClosedLoop; the recorded err,
-sigma and NEES are in the filter's error coordinates [Theta, rho, d_omega, nu], nu = J^-1 (R_hat^T R v - v_hat).
-)doc");
+ClosedLoop(config: ClosedLoopConfig) raises ValueError naming the first out-of-range field. advance(n) runs
+up to n filter steps without the GIL and returns how many ran; results() returns the recorded arrays: err is
+every filter's error in the common TSE(3) frame [log(g_hat^-1 g); V - V_hat]; err_filter, sigma and nees are
+in the filter's own error coordinates (the same as err for the UKF and the EKF).
+)doc")
+      .def(py::init<const Config&>(), py::arg("config"))
+      .def_property_readonly(
+          "steps_total",
+          [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.steps_total(); }); })
+      .def_property_readonly(
+          "steps_done",
+          [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.steps_done(); }); })
+      .def_property_readonly("done",
+                             [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.done(); }); })
+      .def_property_readonly(
+          "collided", [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.collided(); }); })
+      .def_property_readonly(
+          "termination",
+          [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.termination(); }); })
+      .def_property_readonly(
+          "wall_s", [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.wall_seconds(); }); })
+      .def_property_readonly(
+          "config", [](const AnyLoop& l) { return l.visit([](const auto& x) { return x.config(); }); })
+      .def(
+          "advance",
+          [](AnyLoop& l, int n) {
+            if (n < 0) throw py::value_error("argument 'n' must be >= 0");
+            py::gil_scoped_release nogil;
+            return l.advance(n);
+          },
+          py::arg("n"))
+      .def("results", [](const AnyLoop& l) { return l.visit([](const auto& x) { return results(x); }); })
+      .def("reference_orbit", [](const AnyLoop& l) {
+        return l.visit([](const auto& x) { return reference_orbit(x.config()); });
+      });
 }
 
 }  // namespace tse3gnc

@@ -42,7 +42,7 @@ int main() {
   c.gains.k12 = 1.0;
   c.gains.k21 = 1.0;
   c.gains.k22 = 0.1;
-  for (const auto nav : {sim::Nav::ukf, sim::Nav::truth}) {
+  for (const auto nav : {sim::Nav::estimate, sim::Nav::truth}) {
     double best = 1e9;
     for (int rep = 0; rep < 7; ++rep) {
       c.nav = nav;
@@ -50,10 +50,11 @@ int main() {
       sim::ClosedLoop<Field> loop(c);
       loop.advance(loop.steps_total());
       best = std::min(best, loop.wall_seconds());
-      bench::keep(loop.record().est_state.back());
+      bench::keep(loop.record().estimate.back().r(0));
     }
-    bench::report(nav == sim::Nav::ukf ? "closed_loop_bennu_300s_ukf" : "closed_loop_bennu_300s_truth_nav",
-                  best * 1e3, "ms");
+    bench::report(
+        nav == sim::Nav::estimate ? "closed_loop_bennu_300s_ukf" : "closed_loop_bennu_300s_truth_nav",
+        best * 1e3, "ms");
   }
   return 0;
 }

@@ -131,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("scenario", help="a built-in name (bennu, pan, bennu_realistic) or a TOML path")
     r.add_argument("--out", help="output folder (default results/<scenario>_<nav>)")
     r.add_argument("--seed", type=int, default=0)
-    r.add_argument("--nav", choices=("ukf", "truth"), default=None)
+    r.add_argument("--nav", choices=("estimate", "ukf", "truth"), default=None)
     r.add_argument(
         "--filter",
         choices=("ukf", "ekf", "iekf"),
@@ -150,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
     m.add_argument("--out", default=None, help="campaign folder (default mc_<scenario>)")
     m.add_argument("--seed", type=int, default=0, help="master seed")
-    m.add_argument("--nav", choices=("ukf", "truth"), default=None)
+    m.add_argument("--nav", choices=("estimate", "ukf", "truth"), default=None)
     m.add_argument(
         "--filter",
         choices=("ukf", "ekf", "iekf"),

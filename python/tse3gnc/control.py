@@ -90,7 +90,7 @@ class TrackingController:
         max_torque: float | None = None,
         saturation: str = "norm",
     ) -> None:
-        inertia = np.asarray(inertia, dtype=float)
+        inertia = np.asarray(inertia)  # no cast: a complex inertia is refused by the core, not truncated
         if inertia.shape == (3,):
             inertia = np.diag(inertia)
         k1t, k2t, at = _pair(k1, "k1"), _pair(k2, "k2"), _triple(a, "a")

@@ -15,6 +15,8 @@ The functions are the compiled ones themselves (no Python wrapper), so a call co
 
 from __future__ import annotations
 
+import numpy as np
+
 from ._core.lie import (
     ROTATION_TOL,
     hat,
@@ -38,7 +40,20 @@ from ._core.lie import (
     vee,
 )
 
+
+def rotation_angle(R: np.ndarray) -> np.ndarray:
+    """Rotation angle of (..., 3, 3) matrices, accurate near 0 and pi (atan2 of |vee| and trace), in [0, pi].
+    Unlike |so3_log(R)| it takes any matrix (a record's NaN rows give NaN) and is vectorised in numpy."""
+    R = np.asarray(R, dtype=float)
+    s = 0.5 * np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1
+    )
+    c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
+    return np.arctan2(np.linalg.norm(s, axis=-1), c)
+
+
 __all__ = [
+    "rotation_angle",
     "ROTATION_TOL",
     "hat",
     "vee",

@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from .lie import rotation_angle
+
 __all__ = ["save_all", "trajectory", "states", "estimation_errors", "control", "tracking"]
 
 
@@ -101,10 +103,10 @@ def states(result: Any, path: Path) -> None:
 
 
 def estimation_errors(result: Any, path: Path) -> None:
-    """Fig. 3/5: estimation errors inside +-3 sigma, in the filter's coordinates."""
+    """Fig. 3/5: estimation errors inside +-3 sigma, in the filter's coordinates (where its P lives)."""
     plt = _plt()
     d = result.data
-    t, err, sig = d["t"], d["err"], d["sigma"]
+    t, err, sig = d["t"], d.get("err_filter", d["err"]), d["sigma"]
     scale = np.array([np.degrees(1)] * 3 + [1.0] * 3 + [np.degrees(1)] * 3 + [1.0] * 3)
     names = ["Theta [deg]", "rho [m]", "omega [deg/s]", "v [m/s]"]
     fig, axes = plt.subplots(4, 3, figsize=(12, 10), sharex=True)
@@ -156,8 +158,6 @@ def control(result: Any, path: Path) -> None:
 def tracking(result: Any, path: Path) -> None:
     """Tracking errors: distance to the reference and attitude error, log scale."""
     plt = _plt()
-    from .results import rotation_angle
-
     d = result.data
     t = d["t"]
     pos = d["track_dist"] if "track_dist" in d else np.linalg.norm(d["true_r"] - d["ref_r"], axis=1)

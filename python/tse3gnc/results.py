@@ -14,7 +14,10 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Result", "SUMMARY_KEYS", "settle_time", "summarize", "to_dataset"]
+from . import _core
+from .lie import rotation_angle
+
+__all__ = ["Result", "SUMMARY_KEYS", "rotation_angle", "settle_time", "summarize", "to_dataset"]
 
 SUMMARY_KEYS = (
     "scenario",
@@ -44,22 +47,13 @@ SUMMARY_KEYS = (
     "meas_repeated",
 )
 
-#: filter_status codes (tse3gnc::Status in conventions.hpp).
-_STATUS_GATED = 4
+#: The filter_status code of a gated update (tse3gnc._core.sim.Status, conventions.hpp).
+_STATUS_GATED = int(_core.sim.Status.gated)
 
 #: Estimation statistics (3-sigma fraction, RMS, NEES) skip the first seconds of the run.
 STATS_AFTER_S = 20.0
 
 _COMPONENTS = [f"{g}_{a}" for g in ("theta", "rho", "omega", "v") for a in "xyz"]
-
-
-def rotation_angle(R: np.ndarray) -> np.ndarray:
-    """Rotation angle of (..., 3, 3) matrices, accurate near 0 and pi (atan2 of |vee| and trace)."""
-    s = 0.5 * np.stack(
-        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1
-    )
-    c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
-    return np.arctan2(np.linalg.norm(s, axis=-1), c)
 
 
 def settle_time(t: np.ndarray, err: np.ndarray, threshold: float) -> float | None:
@@ -88,18 +82,17 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
     e0 = float(pos_err[0])
     late = t >= 0.5 * t[-1]
     after = t >= min(STATS_AFTER_S, 0.5 * t[-1])
+    # The filter runs in both nav modes (with nav = truth the controller just does not use it). Its
+    # consistency (3-sigma fraction, NIS, NEES) is judged in its own coordinates, where its P lives
+    # (err_filter); the estimation RMS in the common frame every filter is recorded in (err), so that filters
+    # compare like for like. For the UKF and the EKF the two errors are the same vector.
     err, sig = data["err"], data["sigma"]
-    # The filter runs in both nav modes (with nav = truth the controller just does not use it).
-    use_filter = True
-    if use_filter:
-        inside = np.abs(err[after]) <= 3.0 * sig[after]
-        frac = float(inside.mean())
-        nis = data["nis"][np.isfinite(data["nis"])]
-        nees = data["nees"][after]
-        mean_nis = float(nis.mean()) if nis.size else float("nan")
-        mean_nees = float(np.nanmean(nees)) if nees.size else float("nan")
-    else:
-        frac = mean_nis = mean_nees = float("nan")
+    err_f = data.get("err_filter", err)
+    frac = float((np.abs(err_f[after]) <= 3.0 * sig[after]).mean())
+    nis = data["nis"][np.isfinite(data["nis"])]
+    nees = data["nees"][after]
+    mean_nis = float(nis.mean()) if nis.size else float("nan")
+    mean_nees = float(np.nanmean(nees)) if nees.size else float("nan")
     e_after = err[after]
     est_rms = {
         "theta_deg": float(np.degrees(np.sqrt(np.mean(np.sum(e_after[:, 0:3] ** 2, 1))))),
@@ -126,7 +119,7 @@ def summarize(data: dict[str, np.ndarray], scenario: str, seed: int, nav: str) -
         "frac_inside_3sigma": _none_if_nan(frac),
         "mean_nis": _none_if_nan(mean_nis),
         "mean_nees": _none_if_nan(mean_nees),
-        "est_rms": est_rms if use_filter else {k: 0.0 for k in est_rms},
+        "est_rms": est_rms,
         "peak_force_N": float(force.max()),
         "peak_torque_Nm": float(torque.max()),
         "delta_v_mps": float(np.sum(force[:-1] * dt) / mass),
@@ -192,6 +185,7 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
         "ref_R": "1",
         "meas": "mixed: rad, m, rad/s, m/s",
         "err": "mixed: rad, m, rad/s, m/s",
+        "err_filter": "mixed: rad, m, rad/s, m/s",
         "sigma": "mixed: rad, m, rad/s, m/s",
         "moment": "N m",
         "force": "N",
@@ -218,8 +212,9 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
         "est_theta": "rotation vector of the estimated attitude",
         "ref_theta": "rotation vector of the reference attitude",
         "meas": "measurement z ([Theta; r; omega; v] for pose, [log(g); V] for se3_log)",
-        "err": "estimation error phi^-1(x_hat, x) = [log(g_hat^-1 g); V - V_hat]",
-        "sigma": "filter standard deviations sqrt(diag P) in the same coordinates",
+        "err": "estimation error in the common TSE(3) frame of every filter: [log(g_hat^-1 g); V - V_hat]",
+        "err_filter": "the error in the filter's own coordinates (its lift), which sigma and nees describe",
+        "sigma": "filter standard deviations sqrt(diag P), in the filter's own coordinates (err_filter)",
         "moment": "control moment in S (applied from this sample to the next)",
         "force": "control force in S",
         "nis": "normalised innovation squared of the update at this sample (NaN if none)",
@@ -285,12 +280,9 @@ class Result:
         out.mkdir(parents=True, exist_ok=True)
         (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
         ds = self.dataset
-        try:
-            ds.to_netcdf(out / "run.nc", engine="h5netcdf")
-        except (ImportError, ValueError):
-            ds.to_netcdf(out / "run.nc", engine="scipy")
+        ds.to_netcdf(out / "run.nc", engine="h5netcdf")  # h5netcdf is a dependency (pyproject.toml)
         if figures:
-            from . import plots
+            from . import plots  # plots imports nothing from here: the graph stays one-way
 
             plots.save_all(self, out)
         return out

@@ -12,7 +12,7 @@ namespace {
 
 using namespace tse3gnc;
 using Field = gravity::Model<double>;
-using Loop = sim::ClosedLoop<Field>;
+using Loop = sim::ClosedLoop<Field, filter::Ukf>;
 using Vec12 = filter::Vec12<double>;
 constexpr double kDeg = M_PI / 180.0;
 
@@ -57,9 +57,25 @@ sim::ClosedLoopConfig<Field> bennu(double duration, bool clear_path = true) {
 
 double pos_err(const Loop& l, int i) {
   const auto& r = l.record();
-  double e = 0;
-  for (int a = 0; a < 3; ++a) e += std::pow(r.true_state[18 * i + 9 + a] - r.ref[15 * i + 9 + a], 2);
-  return std::sqrt(e);
+  return (r.truth[i].r - r.reference[i].r).norm();
+}
+
+/// The estimated states of a record as one vector of numbers (for bit-for-bit comparisons).
+std::vector<double> estimates(const Loop& l) {
+  std::vector<double> out;
+  for (int i = 0; i < l.samples(); ++i) {
+    const State<double>& x = l.record().estimate[i];
+    for (const double* p : {x.R.data(), x.r.data(), x.omega.data(), x.v.data()})
+      out.insert(out.end(), p, p + (p == x.R.data() ? 9 : 3));
+  }
+  return out;
+}
+
+std::vector<double> measurements(const Loop& l) {
+  std::vector<double> out;
+  for (int i = 0; i < l.samples(); ++i)
+    out.insert(out.end(), l.record().meas[i].data(), l.record().meas[i].data() + 12);
+  return out;
 }
 
 TEST(ClosedLoop, DeterministicForASeedAndDifferentAcrossSeeds) {
@@ -68,16 +84,16 @@ TEST(ClosedLoop, DeterministicForASeedAndDifferentAcrossSeeds) {
   a.advance(1000);
   b.advance(1000);
   ASSERT_EQ(a.samples(), 51);
-  EXPECT_EQ(a.record().est_state, b.record().est_state);
-  EXPECT_EQ(a.record().meas, b.record().meas);
+  EXPECT_EQ(estimates(a), estimates(b));
+  EXPECT_EQ(measurements(a), measurements(b));
   c.seed = 8;
   Loop d(c);
   d.advance(1000);
-  EXPECT_NE(a.record().meas, d.record().meas);
+  EXPECT_NE(measurements(a), measurements(d));
   // Chunked advancing gives the same record as one call.
   Loop e(bennu(5.0));
   while (!e.done()) e.advance(7);
-  EXPECT_EQ(a.record().est_state, e.record().est_state);
+  EXPECT_EQ(estimates(a), estimates(e));
 }
 
 TEST(ClosedLoop, AdvanceDoesNotAllocate) {
@@ -117,7 +133,7 @@ TEST(ClosedLoop, FilterInTheLoopIsConsistent) {
     }
     if (r.t[i] < 20) continue;
     for (int k = 0; k < 12; ++k) {
-      inside += std::abs(r.err[12 * i + k]) <= 3 * r.sigma[12 * i + k];
+      inside += std::abs(r.err_filter[i](k)) <= 3 * r.sigma[i](k);
       ++tot;
     }
   }
@@ -156,11 +172,11 @@ TEST(ClosedLoop, DropoutsAndGatedOutliersKeepTheFilterConsistent) {
   int dropped = 0, gated = 0;
   double inside = 0, tot = 0;
   for (int i = 0; i < l.samples(); ++i) {
-    dropped += r.meas_ok[i] == 0.0;
-    gated += static_cast<Status>(static_cast<int>(r.status[i])) == Status::gated;
+    dropped += r.meas_ok[i] == 0;
+    gated += r.status[i] == Status::gated;
     if (r.t[i] < 20) continue;
     for (int k = 0; k < 12; ++k) {
-      inside += std::abs(r.err[12 * i + k]) <= 3 * r.sigma[12 * i + k];
+      inside += std::abs(r.err_filter[i](k)) <= 3 * r.sigma[i](k);
       ++tot;
     }
   }
@@ -177,6 +193,40 @@ TEST(ClosedLoop, BadConfigEndsAtOnce) {
   EXPECT_TRUE(l.done());
   EXPECT_EQ(l.termination(), sim::Termination::bad_config);
   EXPECT_EQ(l.advance(10), 0);
+  EXPECT_STREQ(l.invalid().field, "filter_dt");
+}
+
+// The range checks name the first offending field and the expected form, one check per rule.
+TEST(ClosedLoopConfig, FirstInvalidNamesTheField) {
+  EXPECT_FALSE(sim::first_invalid(bennu(10.0)));
+  auto c = bennu(10.0);
+  c.body.J(0, 0) = -1.0;
+  EXPECT_STREQ(sim::first_invalid(c).field, "body.inertia");
+  c = bennu(10.0);
+  c.R_sigma(4) = 0.0;
+  const sim::Invalid e = sim::first_invalid(c);
+  EXPECT_STREQ(e.field, "R_sigma");
+  EXPECT_EQ(e.index, 4);
+  c = bennu(10.0);
+  c.x0.R(0, 0) += 1e-5;  // beyond the rotation tolerance, 1e-6
+  EXPECT_STREQ(sim::first_invalid(c).field, "x0.R");
+  c.x0.R(0, 0) -= 1e-5 - 5e-7;  // within it
+  EXPECT_FALSE(sim::first_invalid(c));
+  c = bennu(10.0);
+  c.gains.a3 = 1.15;  // a1 > a2 > a3 violated
+  EXPECT_STREQ(sim::first_invalid(c).field, "gains.a");
+  c = bennu(10.0);
+  c.x0.r = Vec3<double>(100.0, 0.0, 0.0);  // inside the surface
+  EXPECT_STREQ(sim::first_invalid(c).field, "x0.r");
+}
+
+TEST(ClosedLoopConfig, RateRatioHasOneTolerance) {
+  EXPECT_EQ(sim::truth_steps_per_filter_step(0.1, 0.01), 10);
+  EXPECT_EQ(sim::truth_steps_per_filter_step(0.1, 0.1), 1);
+  EXPECT_EQ(sim::truth_steps_per_filter_step(0.1 * (1 + 5e-10), 0.01), 10);  // within 1e-9
+  EXPECT_EQ(sim::truth_steps_per_filter_step(0.1 * (1 + 5e-9), 0.01), 0);    // beyond it
+  EXPECT_EQ(sim::truth_steps_per_filter_step(0.1, 0.3), 0);                  // truth slower than filter
+  EXPECT_EQ(sim::truth_steps_per_filter_step(0.1, -0.01), 0);
 }
 
 }  // namespace
@@ -200,7 +250,7 @@ TEST(ClosedLoop, StuckSensorIsRejectedAndGateLockOutRecovers) {
     double inside = 0, tot = 0;
     for (int i = l->samples() - 500; i < l->samples(); ++i)  // the last 50 s, well after the fault
       for (int k = 0; k < 12; ++k) {
-        inside += std::abs(r.err[12 * i + k]) <= 3 * r.sigma[12 * i + k];
+        inside += std::abs(r.err_filter[i](k)) <= 3 * r.sigma[i](k);
         ++tot;
       }
     EXPECT_GT(inside / tot, 0.97);

@@ -10,8 +10,9 @@ import pytest
 
 import tse3gnc
 from tse3gnc.cli import main as cli_main
+from tse3gnc.lie import so3_exp
 from tse3gnc.results import SUMMARY_KEYS, settle_time
-from tse3gnc.run import rotation_from_rotvec, run, sim_config
+from tse3gnc.run import run, sim_config
 from tse3gnc.scenario import Scenario, ScenarioError, list_scenarios
 
 
@@ -36,8 +37,8 @@ def test_v0_is_inertial_and_converted_to_body_frame():
     cfg = sim_config(s)
     r0 = np.array([1600.0, -1300.0, -1000.0])
     v_N = math.sqrt(5.2 / np.linalg.norm(r0)) * np.array([0.3, 1.0, 0.1])
-    np.testing.assert_allclose(cfg["R0"] @ cfg["v0"], v_N, rtol=1e-14)
-    np.testing.assert_allclose(cfg["R0"], rotation_from_rotvec(np.radians([-30, -25, 18])), atol=1e-15)
+    np.testing.assert_allclose(cfg.x0.R @ cfg.x0.v, v_N, rtol=1e-14)
+    np.testing.assert_allclose(cfg.x0.R, so3_exp(np.radians([-30, -25, 18])), atol=1e-15)
 
 
 @pytest.mark.parametrize(
@@ -141,7 +142,7 @@ def test_save_writes_netcdf_summary_and_figures(tmp_path):
     res = run(short("pan", 20.0), seed=0)
     out = res.save(tmp_path / "pan")
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["scenario"] == "pan" and summary["nav"] == "ukf"
+    assert summary["scenario"] == "pan" and summary["nav"] == "estimate"
     ds = xr.open_dataset(out / "run.nc", engine="h5netcdf")
     assert ds["true_r"].attrs["units"] == "m"
     assert ds["true_r"].dims == ("time", "axis")
@@ -172,13 +173,19 @@ def test_run_argument_errors():
 
 def test_binding_config_errors_name_the_key():
     cfg = sim_config(Scenario.load("bennu"))
-    cfg["R0"] = np.eye(3) * 2.0
-    with pytest.raises(ValueError, match=r"config\['R0'\]"):
+    x0 = cfg.x0
+    x0.R = np.eye(3) * 2.0
+    cfg.x0 = x0
+    with pytest.raises(ValueError, match=r"config\.x0\.R: expected a rotation matrix"):
         tse3gnc._core.sim.ClosedLoop(cfg)
     cfg = sim_config(Scenario.load("bennu"))
-    cfg["P0_sigma"] = np.ones(11)
-    with pytest.raises(ValueError, match=r"config\['P0_sigma'\]"):
+    sigma = np.ones(12)
+    sigma[5] = 0.0
+    cfg.P0_sigma = sigma
+    with pytest.raises(ValueError, match=r"config\.P0_sigma\[5\]: expected a number"):
         tse3gnc._core.sim.ClosedLoop(cfg)
+    with pytest.raises(TypeError):
+        cfg.P0_sigma = np.ones(11)  # the struct's Vec12: a wrong shape cannot even be stored
 
 
 @pytest.mark.parametrize("baseline", ["ekf", "iekf"])

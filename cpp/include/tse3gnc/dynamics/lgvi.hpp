@@ -145,15 +145,6 @@ inline bool wrench_cs(const Field& f, const RigidBody<S>& body, S c, S s, const 
   return true;
 }
 
-/// The gravity wrench at (t, R, r), or false if r lies in the field's invalid domain.
-template <class S, class Field>
-inline bool wrench_N(const Field& f, const RigidBody<S>& body, S spin_rate, S t, const Mat3<S>& R,
-                     const Vec3<S>& r, Vec6<S>& w) noexcept {
-  using std::cos;
-  using std::sin;
-  return wrench_cs(f, body, cos(spin_rate * t), sin(spin_rate * t), R, r, w);
-}
-
 /// NaN and Inf propagate through a sum, so one isfinite covers the state (a finite state whose entries sum
 /// past the overflow threshold, 1e308, is refused too).
 template <class S>

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "tse3gnc/conventions.hpp"
-#include "tse3gnc/dynamics/lgvi.hpp"  // detail::wrench_N
+#include "tse3gnc/dynamics/lgvi.hpp"  // detail::wrench_cs, SpinPair, finite_state
 #include "tse3gnc/dynamics/rigid_body.hpp"
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/lie/se3.hpp"

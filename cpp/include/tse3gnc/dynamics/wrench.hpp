@@ -78,7 +78,7 @@ inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const de
   // Corrected Eq. 18 (exact second-order force of a point mass) plus the non-central acceleration.
   const S k = (3 * ir2 / m) * (body.J.trace() - 5 * r_B.dot(Jx) * ir2) / 2;
   Vec3<S> F_B = (-m * mu * ir3) * ((1 + k) * r_B + (3 * ir2 / m) * Jx) + m * (a + mu * ir3 * r_B);
-  if constexpr (detail::has_coupling<Field, S>::value) F_B -= f.coupling_gradient(r_B, J_B) / 2;
+  F_B -= f.coupling_gradient(r_B, J_B) / 2;  // every field provides it (field.hpp: zero for a point mass)
   Vec6<S> w;
   // M_S = R^T axial2(J_B H): the axial vector of an antisymmetric part transforms as a vector. Only the six
   // off-diagonal entries of J_B H are needed: row i of J_B (= column i, symmetric) times column j of H.

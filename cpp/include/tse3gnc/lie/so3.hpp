@@ -184,4 +184,16 @@ inline Mat3<S> project(const Mat3<S>& M) noexcept {
   return R;
 }
 
+/// The tolerance of "R is a rotation" (every input check of a rotation uses it): |R^T R - I| and
+/// |det R - 1| within 1e-6, entry-wise.
+inline constexpr double kRotationTol = 1e-6;
+
+/// True if R is a rotation within kRotationTol (orthogonality and determinant); false for NaN or Inf.
+template <class S>
+inline bool is_rotation(const Mat3<S>& R) noexcept {
+  using std::abs;
+  return (R.transpose() * R - Mat3<S>::Identity()).cwiseAbs().maxCoeff() <= S(kRotationTol) &&
+         abs(R.determinant() - S(1)) <= S(kRotationTol);
+}
+
 }  // namespace tse3gnc::so3

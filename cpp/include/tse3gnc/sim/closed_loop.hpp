@@ -1,19 +1,22 @@
-// The closed loop (DESIGN.md section 8): truth, sensors, filter, guidance and control at their rates.
+// The closed loop (docs/design.md, "Closed loop"): truth, sensors, filter, guidance and control at their
+// rates.
 //
 //   truth       LGVI at truth_dt with the extended-body gravity wrench of the true field and the true body,
 //               the small body spinning; optional process noise on the right once per filter step.
 //   sensors     at the filter rate: the scenario's measurement model and noise (bias, dropouts, outliers,
 //               a stuck sensor, a noise burst as options).
-//   filter      the UKF on TSE(3) with the nominal body and field (predict with the wrench held over the
-//               last step, then update with the new measurement if there is one).
+//   filter      the navigation filter (a template argument: UKF, EKF or invariant EKF) with the nominal body
+//               and field (predict with the wrench held over the last step, then update with the new
+//               measurement if there is one).
 //   guidance    hover or orbit reference from the navigation state; control: the tracking law; the wrench
 //               is held until the next filter step.
-// nav = ukf: guidance and control see the filter's estimate. nav = truth: they see the true state (to
+// nav = estimate: guidance and control see the filter's estimate. nav = truth: they see the true state (to
 // separate control from estimation); the filter still runs on the same measurements, so its statistics are
 // recorded.
 //
-// Everything is allocated at construction (the record buffers included); advance() does not allocate,
-// does not throw, and stops early with a reason if the truth cannot be propagated (e.g. inside the body).
+// The configuration and its range checks are in sim/config.hpp. Everything is allocated at construction
+// (the record included); advance() does not allocate, does not throw, and stops early with a reason if the
+// truth cannot be propagated (e.g. inside the body).
 #pragma once
 
 #include <chrono>
@@ -33,159 +36,79 @@
 #include "tse3gnc/filter/ukf.hpp"
 #include "tse3gnc/guidance/hover.hpp"
 #include "tse3gnc/guidance/orbit.hpp"
+#include "tse3gnc/sim/config.hpp"
 #include "tse3gnc/sim/domain.hpp"
 #include "tse3gnc/sim/random.hpp"
 
 namespace tse3gnc::sim {
 
-using filter::Mat12;
-using filter::Vec12;
-
-enum class Nav : std::uint8_t { ukf, truth };
-
-/// Sensor faults, injected at the filter rate (issue 8). Times < 0 disable a window.
-struct SensorFaults {
-  double dropout_probability = 0.0;  ///< a measurement is missing (predict only)
-  double outlier_probability = 0.0;  ///< a measurement carries outlier_sigma times the noise
-  double outlier_sigma = 20.0;
-  double stuck_start = -1.0;  ///< from here the sensor repeats its last output ...
-  double stuck_duration = 0.0;
-  double burst_start = -1.0;  ///< ... and here its noise is multiplied by burst_factor
-  double burst_duration = 0.0;
-  double burst_factor = 10.0;
-};
-
-using Guidance = std::variant<guidance::Hover<double>, guidance::Orbit<double>>;
-
-template <class Field>
-struct ClosedLoopConfig {
-  // Nominal models (filter, controller, gravity compensation).
-  RigidBody<double> body{};
-  Field field{};
-  double spin_rate = 0.0;
-  // The truth (dispersions in Monte Carlo); equal to the nominal models unless set.
-  RigidBody<double> truth_body{};
-  Field truth_field{};
-  State<double> x0{};  ///< true initial state
-
-  double duration = 300.0, truth_dt = 0.01, filter_dt = 0.1;
-  Nav nav = Nav::ukf;
-
-  // Filter.
-  Vec12<double> P0_sigma = Vec12<double>::Ones();
-  Vec12<double> Q_sigma = Vec12<double>::Constant(1e-3);  ///< process noise per filter step (Eq. 21, 32)
-  Vec12<double> R_sigma = Vec12<double>::Ones();          ///< sensor standard deviations
-  Vec12<double> bias = Vec12<double>::Zero();             ///< sensor bias, modelled by the filter (Eq. 29)
-  bool truth_process_noise = false;
-  filter::Measurement measurement = filter::Measurement::pose;
-  dynamics::Method method = dynamics::Method::rkmk4;
-  int substeps = 1;
-  filter::UkfOptions<double> ukf{};
-  double gate_probability = 0.0;  ///< chi-square gate at this probability (0: off)
-  /// Sensor-health checks (issue 8): a measurement bit-identical to the previous output is a stale
-  /// (stuck) sensor and is not used; after this many consecutive gated updates the estimate is taken as
-  /// lost and the filter is re-initialised from the measurement (0: never). The default, 30 s at 10 Hz, lets
-  /// the gate ride out noise bursts (re-initialising from a burst's noisy output would be worse).
-  bool reject_stale = true;
-  int gate_recovery_after = 300;
-  SensorFaults faults{};
-
-  Guidance guidance = guidance::Hover<double>{};
-  control::TrackingGains<double> gains{};
-  control::TrackingOptions<double> control{};
-
-  /// Solar radiation pressure on the truth (issue 9): none, a cannonball or flat plates, with the sun fixed
-  /// in N. It is a disturbance: the filter and the controller do not model it.
-  std::variant<std::monostate, srp::Cannonball<double>, srp::Plates<double>> srp{};
-  Vec3<double> sun_direction_N = Vec3<double>::UnitX();
-  double sun_distance = srp::kAU;
-
-  /// The body's surface (semi-axes in B) for the collision check; zeros: no surface check.
-  Vec3<double> surface_semi_axes = Vec3<double>::Zero();
-  /// true: the run ends when the truth hits the surface or leaves the field's domain (the physical answer);
-  /// false: it is flagged in the record and the run goes on with the field's exterior expansion.
-  bool stop_on_collision = true;
-
-  std::uint64_t seed = 0;
-};
-
-/// Why a run ended.
-enum class Termination : std::uint8_t { running, completed, truth_failed, collision, bad_config };
-
-inline const char* to_string(Termination t) noexcept {
-  switch (t) {
-    case Termination::running:
-      return "running";
-    case Termination::completed:
-      return "completed";
-    case Termination::truth_failed:
-      return "truth_failed";
-    case Termination::collision:
-      return "collision";
-    case Termination::bad_config:
-      return "bad_config";
-  }
-  return "unknown";
-}
-
-/// FilterT: the navigation filter, any class template with the interface of filter::Ukf (an options type,
-/// the constructor (model, x0, P0, Q, R, options), predict, update, state, covariance, reset, set_gate).
-template <class Field, template <class> class FilterT = filter::Ukf>
+/// The closed loop navigating with the filter Filter: any class template with the interface of filter::Ukf
+/// (an options type, the constructor (model, x0, P0, Q, R, options, t0), predict, update, state,
+/// covariance, reset, set_gate, model()). The loop itself does not depend on which filter it is.
+template <class Field, template <class> class Filter = filter::Ukf>
 class ClosedLoop {
  public:
   using Config = ClosedLoopConfig<Field>;
   using Checked = Domain<Field>;
   using Model = filter::Tse3Model<double, Checked>;
-  using Filter = FilterT<Model>;
+  using NavFilter = Filter<Model>;
 
-  /// Per-sample record; arrays are K x width, row-major, K = number of filter steps + 1.
+  /// Per-sample record, one element per sample (K = number of filter steps + 1), named per quantity.
+  /// err is the estimation error in the one frame every filter is compared in, the TSE(3) error
+  /// [log(g_hat^-1 g); V - V_hat] (filter::tse3_lift); err_filter is the same error in the filter's own
+  /// coordinates (its model's lift), which its covariance P describes: sigma = sqrt(diag P) and the NEES are
+  /// in those coordinates. For the UKF and the Lie-group EKF the two are the same vector.
   struct Record {
-    std::vector<double> t, true_state, est_state, meas, meas_ok, sigma, err, nis, nees, status, ref, u, level,
-        track_dist;  ///< true distance to the reference: to the point (hover) or to the whole orbit
+    std::vector<double> t;
+    std::vector<State<double>> truth, estimate;
+    std::vector<Reference<double>> reference;
+    std::vector<Vec12<double>> meas, sigma, err, err_filter;
+    std::vector<std::uint8_t> meas_ok;
+    std::vector<double> nis, nees;
+    std::vector<Status> status;
+    std::vector<Vec6<double>> u;
+    std::vector<double> level;
+    std::vector<double> track_dist;  ///< true distance to the reference: to the point (hover) or to the orbit
   };
-  static constexpr int kStateWidth = 18;  ///< R (9, row-major), r, omega, v
-  static constexpr int kRefWidth = 15;    ///< R (9), r, v
 
   explicit ClosedLoop(const Config& cfg)
       : cfg_(cfg),
+        invalid_(first_invalid(cfg)),
         rng_(cfg.seed),
         truth_field_(cfg.truth_field, cfg.stop_on_collision),
         controller_(cfg.body, cfg.gains, cfg.control),
-        ukf_(make_model(cfg), cfg.x0, Mat12<double>::Identity(), diag_sq(cfg.Q_sigma), diag_sq(cfg.R_sigma),
-             filter_options(cfg)) {
-    const double ratio = cfg.filter_dt / cfg.truth_dt;
-    n_truth_ = static_cast<int>(std::lround(ratio));
-    steps_total_ = static_cast<int>(std::floor(cfg.duration / cfg.filter_dt + 1e-9));
-    if (!(cfg.truth_dt > 0) || !(cfg.filter_dt > 0) || n_truth_ < 1 ||
-        std::abs(ratio - n_truth_) > 1e-6 * ratio || steps_total_ < 1 || !cfg.x0.all_finite()) {
+        filter_(make_model(cfg), cfg.x0, Mat12<double>::Identity(), diag_sq(cfg.Q_sigma),
+                diag_sq(cfg.R_sigma), filter_options(cfg)) {
+    n_truth_ = truth_steps_per_filter_step(cfg.filter_dt, cfg.truth_dt);
+    steps_total_ = filter_steps(cfg.duration, cfg.filter_dt);
+    if (invalid_) {
       termination_ = Termination::bad_config;
       steps_total_ = 0;
     }
-    const int K = steps_total_ + 1;
-    auto alloc = [K](std::vector<double>& v, int w) { v.assign(static_cast<size_t>(K) * w, std::nan("")); };
-    alloc(rec_.t, 1);
-    alloc(rec_.true_state, kStateWidth);
-    alloc(rec_.est_state, kStateWidth);
-    alloc(rec_.meas, 12);
-    alloc(rec_.meas_ok, 1);
-    alloc(rec_.sigma, 12);
-    alloc(rec_.err, 12);
-    alloc(rec_.nis, 1);
-    alloc(rec_.nees, 1);
-    alloc(rec_.status, 1);
-    alloc(rec_.ref, kRefWidth);
-    alloc(rec_.u, 6);
-    alloc(rec_.level, 1);
-    alloc(rec_.track_dist, 1);
+    const auto K = static_cast<size_t>(steps_total_ + 1);
+    auto& r = rec_;
+    r.t.assign(K, std::nan(""));
+    r.truth.assign(K, State<double>{});
+    r.estimate.assign(K, State<double>{});
+    r.reference.assign(K, Reference<double>{});
+    for (auto* v : {&r.meas, &r.sigma, &r.err, &r.err_filter})
+      v->assign(K, Vec12<double>::Constant(std::nan("")));
+    r.meas_ok.assign(K, 0);
+    r.nis.assign(K, std::nan(""));
+    r.nees.assign(K, std::nan(""));
+    r.status.assign(K, Status::ok);
+    r.u.assign(K, Vec6<double>::Constant(std::nan("")));
+    r.level.assign(K, std::nan(""));
+    r.track_dist.assign(K, std::nan(""));
     if (cfg.gate_probability > 0 && cfg.gate_probability < 1)
-      ukf_.set_gate(filter::chi2_quantile(cfg.gate_probability, 12.0));
+      filter_.set_gate(filter::chi2_quantile(cfg.gate_probability, 12.0));
     // Noise square roots, once.
     LQ_ = cfg.Q_sigma.asDiagonal();
     // The initial estimate is drawn from N(x0, P0) with the run's seed, through the filter's own retraction
     // (P0 is a covariance in its error coordinates).
     x_ = cfg.x0;
     const Vec12<double> d0 = cfg.P0_sigma.cwiseProduct(rng_.normal_vector<12>());
-    ukf_.reset(ukf_.model().retract(cfg.x0, d0), diag_sq(cfg.P0_sigma), 0.0);
+    filter_.reset(filter_.model().retract(cfg.x0, d0), diag_sq(cfg.P0_sigma), 0.0);
     last_meas_ = filter::measure<double>(cfg.measurement, cfg.x0);
   }
 
@@ -193,12 +116,14 @@ class ClosedLoop {
   int steps_done() const noexcept { return k_; }
   bool done() const noexcept { return termination_ != Termination::running; }
   Termination termination() const noexcept { return termination_; }
+  /// The configuration's first offending field (see first_invalid); set iff termination() is bad_config.
+  const Invalid& invalid() const noexcept { return invalid_; }
   double wall_seconds() const noexcept { return wall_s_; }
   int samples() const noexcept { return recorded_; }
   const Record& record() const noexcept { return rec_; }
   const Config& config() const noexcept { return cfg_; }
   const State<double>& truth() const noexcept { return x_; }
-  const Filter& filter() const noexcept { return ukf_; }
+  const NavFilter& filter() const noexcept { return filter_; }
   /// True once the truth has touched the surface or left the field's domain (flagged or stopped).
   bool collided() const noexcept { return collided_; }
   int stale_rejected() const noexcept { return stale_rejected_; }  ///< stale measurements not used
@@ -231,11 +156,11 @@ class ClosedLoop {
  private:
   static Mat12<double> diag_sq(const Vec12<double>& s) { return s.cwiseAbs2().asDiagonal(); }
 
-  static typename Filter::Options filter_options(const Config& cfg) {
-    if constexpr (std::is_same_v<typename Filter::Options, filter::UkfOptions<double>>)
+  static typename NavFilter::Options filter_options(const Config& cfg) {
+    if constexpr (std::is_same_v<typename NavFilter::Options, filter::UkfOptions<double>>)
       return cfg.ukf;
     else
-      return typename Filter::Options{};
+      return typename NavFilter::Options{};
   }
 
   static Model make_model(const Config& cfg) {
@@ -306,22 +231,22 @@ class ClosedLoop {
     }
     Status st = Status::ok;
     double nis = std::nan("");
-    if (!first) st = ukf_.predict(u_, cfg_.filter_dt);
+    if (!first) st = filter_.predict(u_, cfg_.filter_dt);
     if (have) {
-      const auto res = ukf_.update(z);
+      const auto res = filter_.update(z);
       nis = res.nis;
       if (st == Status::ok || res.status != Status::ok) st = res.status;
       consecutive_gated_ = res.status == Status::gated ? consecutive_gated_ + 1 : 0;
       if (cfg_.gate_recovery_after > 0 && consecutive_gated_ >= cfg_.gate_recovery_after) {
         // Gate lock-out: every live measurement disagrees with a lost estimate. The measurement observes the
         // full state, so re-initialise from it (bias removed) with the sensor covariance, and re-acquire.
-        ukf_.reset(state_from_measurement(z), diag_sq(cfg_.R_sigma), ukf_.time());
+        filter_.reset(state_from_measurement(z), diag_sq(cfg_.R_sigma), filter_.time());
         consecutive_gated_ = 0;
         ++recoveries_;
       }
     }
-    const State<double>& xh = ukf_.state();
-    const State<double>& xn = cfg_.nav == Nav::ukf ? xh : x_;
+    const State<double>& xh = filter_.state();
+    const State<double>& xn = cfg_.nav == Nav::estimate ? xh : x_;
     const Reference<double> ref =
         std::visit([&](const auto& g) { return g.reference(t, xn); }, cfg_.guidance);
     Vec6<double> gw = Vec6<double>::Zero();
@@ -330,33 +255,30 @@ class ClosedLoop {
     u_ = controller_.wrench(xn, ref, gw);
     if (!u_.allFinite()) u_.setZero();  // never command NaN; the record shows the state that caused it
 
-    const Mat12<double>& P = ukf_.covariance();
-    // The error in the filter's own coordinates (its model's phi^-1), which its P describes.
-    const Vec12<double> e = ukf_.model().lift(xh, x_);
+    const Mat12<double>& P = filter_.covariance();
+    // The error in the filter's own coordinates (its model's lift), which its P describes, and in the common
+    // TSE(3) frame in which every filter's error is recorded (the same vector for the UKF and the EKF).
+    const Vec12<double> e = filter_.model().lift(xh, x_);
     Eigen::LLT<Mat12<double>> llt(P);
-    rec_.t[i] = t;
-    put_state(rec_.true_state, i, x_);
-    put_state(rec_.est_state, i, xh);
-    put(rec_.meas, i, z);
-    rec_.meas_ok[i] = have ? 1.0 : 0.0;
-    put(rec_.sigma, i, Vec12<double>(P.diagonal().cwiseMax(0.0).cwiseSqrt()));
-    put(rec_.err, i, e);
-    rec_.nis[i] = nis;
-    rec_.nees[i] = llt.info() == Eigen::Success ? e.dot(llt.solve(e)) : std::nan("");
-    rec_.status[i] = static_cast<double>(st);
-    double* rr = &rec_.ref[i * kRefWidth];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) rr[3 * a + b] = ref.R(a, b);
-    for (int a = 0; a < 3; ++a) {
-      rr[9 + a] = ref.r(a);
-      rr[12 + a] = ref.v(a);
-    }
-    put(rec_.u, i, u_);
-    rec_.level[i] = level();
+    Record& r = rec_;
+    r.t[i] = t;
+    r.truth[i] = x_;
+    r.estimate[i] = xh;
+    r.reference[i] = ref;
+    r.meas[i] = z;
+    r.meas_ok[i] = have ? 1 : 0;
+    r.sigma[i] = P.diagonal().cwiseMax(0.0).cwiseSqrt();
+    r.err[i] = filter::tse3_lift<double>(xh, x_);
+    r.err_filter[i] = e;
+    r.nis[i] = nis;
+    r.nees[i] = llt.info() == Eigen::Success ? e.dot(llt.solve(e)) : std::nan("");
+    r.status[i] = st;
+    r.u[i] = u_;
+    r.level[i] = level();
     // For an orbit the tracking error is the distance to the orbit (continuous closest point), not to the
     // sampled reference point the controller is handed (whose spacing would add up to half a sample).
     const auto* orbit = std::get_if<guidance::Orbit<double>>(&cfg_.guidance);
-    rec_.track_dist[i] = orbit ? orbit->distance(x_.r) : (x_.r - ref.r).norm();
+    r.track_dist[i] = orbit ? orbit->distance(x_.r) : (x_.r - ref.r).norm();
     ++recorded_;
   }
 
@@ -393,27 +315,13 @@ class ClosedLoop {
     return x_.all_finite();
   }
 
-  template <int W>
-  static void put(std::vector<double>& v, size_t i, const Eigen::Matrix<double, W, 1>& x) noexcept {
-    for (int k = 0; k < W; ++k) v[i * W + k] = x(k);
-  }
-  static void put_state(std::vector<double>& v, size_t i, const State<double>& x) noexcept {
-    double* p = &v[i * kStateWidth];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) p[3 * a + b] = x.R(a, b);
-    for (int a = 0; a < 3; ++a) {
-      p[9 + a] = x.r(a);
-      p[12 + a] = x.omega(a);
-      p[15 + a] = x.v(a);
-    }
-  }
-
   Config cfg_;
+  Invalid invalid_;
   Rng rng_;
   Checked truth_field_;
   bool collided_ = false;
   control::TrackingController<double> controller_;
-  Filter ukf_;
+  NavFilter filter_;
   Mat12<double> LQ_;
   State<double> x_;
   Vec12<double> last_meas_;

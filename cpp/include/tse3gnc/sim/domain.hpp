@@ -25,10 +25,7 @@ struct Domain : gravity::FieldBase<Domain<Field>, typename Field::Scalar> {
   bool inside(const Vec3<S>& x) const noexcept { return check && field.inside(x); }
   bool valid() const noexcept { return field.valid(); }
   Vec3<S> coupling_gradient(const Vec3<S>& x, const Mat3<S>& J) const noexcept {
-    if constexpr (dynamics::detail::has_coupling<Field, S>::value)
-      return field.coupling_gradient(x, J);
-    else
-      return Vec3<S>::Zero();
+    return field.coupling_gradient(x, J);
   }
 };
 
