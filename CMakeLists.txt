@@ -16,8 +16,14 @@ if(NOT DEFINED PROJECT_IS_TOP_LEVEL)
   string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" PROJECT_IS_TOP_LEVEL)
 endif()
 
-option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${PROJECT_IS_TOP_LEVEL})
-option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The CMake convention BUILD_TESTING=OFF (as set by packagers) turns tests and benchmarks off by default, so
+# that configuring and installing this header-only library compiles nothing; TSE3GNC_BUILD_* still override.
+set(_tse3gnc_build_default ${PROJECT_IS_TOP_LEVEL})
+if(DEFINED BUILD_TESTING AND NOT BUILD_TESTING)
+  set(_tse3gnc_build_default OFF)
+endif()
+option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${_tse3gnc_build_default})
+option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${_tse3gnc_build_default})
 option(TSE3GNC_BUILD_PYTHON "Build the pybind11 module tse3gnc._core" OFF)
 option(TSE3GNC_INSTALL "Install the headers and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(TSE3GNC_NATIVE "Compile the Python module for this machine's CPU (-march=native)" OFF)
@@ -76,6 +82,14 @@ if(TSE3GNC_BUILD_TESTS)
                      --test-command tse3gnc_example)
     set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
   endif()
+
+  # BUILD_TESTING=OFF: a fresh configure, build and install of this tree compiles nothing and installs the
+  # package (cmake/check_no_testing.cmake).
+  add_test(NAME build.no_testing
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/no_testing -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_testing.cmake)
+  set_tests_properties(build.no_testing PROPERTIES TIMEOUT 300)
 endif()
 
 # ---------------------------------------------------------------------------------------------------------
