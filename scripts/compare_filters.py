@@ -1,4 +1,5 @@
-"""Monte Carlo comparison of the UKF, the Lie-group EKF and the invariant EKF on one TSE(3) model (issue 9).
+"""Monte Carlo comparison of the UKF, the Lie-group EKF and the invariant EKF on one TSE(3) model, the
+evidence for docs/filter_comparison.md (filters: docs/design.md section 6).
 
 Bennu-like case: the paper's Table 2 tumbling start (2.8 rad/s at ~2.3 km), Bennu's degree-2 field spinning
 with the body, 10 Hz pose measurements. Truth: tse3gnc.dynamics.propagate (RKMK4, 4 substeps per 0.1 s)

@@ -1,6 +1,7 @@
-"""Compare Bennu's gravity models near the surface (issue 9, item 5): the polyhedron of the ellipsoid's shape
-(1280 faces, scenarios/data/bennu_ellipsoid_1280.obj) against the degree-2 field, and the degree-4 harmonics,
-on spheres of radius 400-1000 m (600 m: the hover radius) about the body.
+"""Compare Bennu's gravity models near the surface, where the degree-2 field of the paper is least accurate
+(docs/design.md section 4): the polyhedron of the ellipsoid's shape (1280 faces,
+scenarios/data/bennu_ellipsoid_1280.obj) against the degree-2 field, and the degree-4 harmonics, on spheres
+of radius 400-1000 m (600 m: the hover radius) about the body.
 
     PYTHONPATH=python python scripts/compare_gravity_near_surface.py
 
@@ -19,10 +20,10 @@ from scipy.integrate import solve_ivp
 
 from tse3gnc import gravity_hifi as gh
 
-SPIN = 2 * np.pi / (4.296 * 3600)  # rad/s about z (DESIGN.md section 9)
+SPIN = 2 * np.pi / (4.296 * 3600)  # rad/s about z (docs/design.md section 9)
 DATA = Path(__file__).resolve().parents[1] / "scenarios" / "data"
 MU, A = 5.2, 282.5
-C20, C22 = -0.0279809, 0.0051688  # DESIGN.md section 9 (the ellipsoid's own degree-2 coefficients)
+C20, C22 = -0.0279809, 0.0051688  # docs/design.md section 9 (the ellipsoid's own degree-2 coefficients)
 
 
 def main() -> None:

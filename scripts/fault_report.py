@@ -1,5 +1,6 @@
-"""Fault injection in the Bennu closed loop (issue 8, item 4): runs scenarios/bennu_clear.toml with and
-without each sensor/actuator fault over a few seeds and writes the measured table to docs/faults.md.
+"""Fault injection in the Bennu closed loop (faults and sensor health: docs/design.md section 11): runs
+scenarios/bennu_clear.toml with and without each sensor/actuator fault over a few seeds and writes the
+measured table to docs/faults.md.
 
     TSE3GNC_CORE_DIR=build/<you>/python/tse3gnc PYTHONPATH=python .venv/bin/python scripts/fault_report.py \
         [--seeds 5] [--out docs/faults.md]

@@ -38,7 +38,9 @@ def normalization(n: int, m: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--axes", type=float, nargs=3, default=[282.5, 267.5, 254.0], metavar=("A", "B", "C"))
-    ap.add_argument("--mu", type=float, default=5.2, help="GM [m^3/s^2] (DESIGN.md 9: Bennu 5.2)")
+    ap.add_argument(
+        "--mu", type=float, default=5.2, help="GM [m^3/s^2] (docs/design.md section 9: Bennu 5.2)"
+    )
     ap.add_argument("--out", type=Path, default=Path("scenarios/data/bennu_ellipsoid_sh4.txt"))
     args = ap.parse_args()
     a, b, c = args.axes

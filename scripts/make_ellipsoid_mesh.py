@@ -3,7 +3,7 @@
 The icosahedron is subdivided `--level` times (20 * 4**level faces; level 3 = 1280 faces), its vertices
 projected on the unit sphere and scaled to the semi-axes, so every vertex lies on the ellipsoid and the faces
 are counter-clockwise seen from outside (outward normals). Defaults: Bennu's semi-axes 282.5, 267.5, 254.0 m
-(DESIGN.md section 9).
+(docs/design.md section 9).
 
     python scripts/make_ellipsoid_mesh.py --out scenarios/data/bennu_ellipsoid_1280.obj
 """

@@ -1,6 +1,6 @@
-// Unit tests of the Morse function and the tracking law (DESIGN.md section 7), independent of the dynamics
-// headers: the closed-loop identities the backstepping design promises are checked by central differences
-// along the flow of the rigid-body equations (Eq. 11) written out here.
+// Unit tests of the Morse function and the tracking law (docs/design.md section 7), independent of the
+// dynamics headers: the closed-loop identities the backstepping design promises are checked by central
+// differences along the flow of the rigid-body equations (Eq. 11) written out here.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -189,8 +189,10 @@ TEST(Tracking, ErrorsAreInOneFrame) {
 }
 
 TEST(Tracking, LiteralFormIsEq56) {
-  // Eq. 56 written with the 6x6 operators: u = -I K1 l_dot - ad*_{eps_V} I eps_V - I K2 psi - I kappa [0;
-  // eps_R^T e].
+  // clang-format off
+  // Eq. 56 written with the 6x6 operators:
+  //   u = -I K1 l_dot - ad*_{eps_V} I eps_V - I K2 psi - I kappa [0; eps_R^T e].
+  // clang-format on
   TrackingOptions<double> opt;
   opt.frame = TranslationFrame::literal;
   const auto g = table2_gains();

@@ -16,7 +16,7 @@ using namespace tse3gnc::gravity;
 
 namespace {
 
-constexpr double kMu = 5.2;  // Bennu (DESIGN 9)
+constexpr double kMu = 5.2;  // Bennu (docs/design.md section 9)
 constexpr double kA = 282.5, kB = 267.5, kC = 254.0;
 
 const std::vector<Vec3<double>>& test_points() {
@@ -140,12 +140,12 @@ TEST(Degree2Field, Derivatives) {
 
 TEST(Degree2Field, CoefficientsAndPotentialFormula) {
   const auto f = Degree2<double>::from_ellipsoid(kMu, kA, kB, kC);
-  // DESIGN 9's Bennu values.
+  // docs/design.md section 9's Bennu values.
   EXPECT_NEAR(f.c20(), -0.0279809, 5e-8);
   EXPECT_NEAR(f.c22(), 0.0051688, 5e-8);
   EXPECT_EQ(f.r_ref(), kA);
   EXPECT_EQ(f.mu(), kMu);
-  // The potential written as in DESIGN 4, term by term.
+  // The potential written as in docs/design.md section 4, term by term.
   const Vec3<double> x(400.0, -300.0, 250.0);
   const double r = x.norm(), R = f.r_ref();
   const double U = kMu / r + kMu * R * R / (r * r * r) *

@@ -1,4 +1,5 @@
-// Guidance: attitude references, hover references and the Keplerian orbit reference (DESIGN.md section 7).
+// Guidance: attitude references, hover references and the Keplerian orbit reference (docs/design.md
+// section 7).
 #include <gtest/gtest.h>
 
 #include <cmath>

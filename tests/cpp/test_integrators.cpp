@@ -33,9 +33,9 @@ RigidBody<double> spacecraft() {
 
 Degree2<double> bennu() {
   return Degree2<double>(kMu, -0.0279809, 0.0051688, 282.5);
-}  // DESIGN 9
+}  // docs/design.md section 9
 
-/// Table 2 (corrected, DESIGN 9): Theta0 a rotation vector, v0 inertial, converted to S.
+/// Table 2 (corrected, docs/design.md section 9): Theta0 a rotation vector, v0 inertial, converted to S.
 State<double> table2() {
   State<double> x;
   x.R = so3::exp<double>(Vec3<double>(-30, -25, 18) * kDeg);
@@ -200,10 +200,11 @@ Drift<S> jacobi_drift(Method method, S dt, int n, int every) {
 }
 
 TEST(Lgvi, MillionStepsTumblingBennu) {
-  // 1e6 steps of 0.01 s (the truth rate of DESIGN 5) of paper Table 2 in the spinning degree-2 field: R stays
-  // in SO(3) to round-off and the Jacobi integral (the energy is not conserved in a spinning field) keeps a
-  // bounded error. Measured: max |dC|/|C| = 3.9e-11 with a slow linear trend of 4e-17 per step, which is
-  // round-off (the same run in long double below stays at 1e-15); RKMK4 at the same step drifts 2.8e-6.
+  // 1e6 steps of 0.01 s (the truth rate, docs/design.md section 5) of paper Table 2 in the spinning degree-2
+  // field: R stays in SO(3) to round-off and the Jacobi integral (the energy is not conserved in a spinning
+  // field) keeps a bounded error. Measured: max |dC|/|C| = 3.9e-11 with a slow linear trend of 4e-17 per
+  // step, which is round-off (the same run in long double below stays at 1e-15); RKMK4 at the same step
+  // drifts 2.8e-6.
   const Drift<double> d = jacobi_drift<double>(Method::lgvi, 0.01, 1000000, 1000);
   std::printf(
       "lgvi 1e6 steps (dt 0.01 s): |R^T R - I| = %.2e, max |dC|/|C| = %.3e, fitted change over the run "
@@ -274,8 +275,8 @@ TEST(Lgvi, PointMassNoSpinConservesMomentumAndEnergy) {
 }
 
 TEST(Integrators, ConstantControlTorqueAboutAFixedAxis) {
-  // No gravity (mu = 0), isotropic J, torque along omega: a fixed-axis rotation with angle w0 t + M t^2/(2
-  // J).
+  // No gravity (mu = 0), isotropic J, torque along omega: a fixed-axis rotation with angle
+  // w0 t + M t^2 / (2 J).
   RigidBody<double> b;
   b.mass = 10;
   b.J = 2 * Mat3<double>::Identity();

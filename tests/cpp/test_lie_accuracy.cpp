@@ -1,4 +1,4 @@
-// Accuracy of the SO(3)/SE(3) layer against an extended-precision reference (DESIGN.md section 3).
+// Accuracy of the SO(3)/SE(3) layer against an extended-precision reference (docs/design.md section 3).
 //
 // The reference is independent of the code under test: generic Eigen arithmetic in long double (64-bit
 // mantissa, eps 5.4e-20) on the power series of the matrix exponential (with scaling and squaring), the

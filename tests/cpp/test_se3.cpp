@@ -136,7 +136,7 @@ TEST(SE3, AdIsTheLieBracketAndCoadItsTranspose) {
     EXPECT_EQ(se3::coad<double>(x), M6(se3::ad<double>(x).transpose()));
     EXPECT_LE((se3::coad_apply<double>(x, y) - se3::coad<double>(x) * y).norm(),
               1e-14 * (1 + x.norm() * y.norm()));
-    // ad*_V (I V) in Euler form (DESIGN 3): [J w x w; m v x w] for I = blockdiag(J, m I)
+    // ad*_V (I V) in Euler form (docs/design.md section 3): [J w x w; m v x w] for I = blockdiag(J, m I)
     const M3 J = M3(V3(4.97, 6.16, 8.37).asDiagonal());
     const double m = 60.0;
     V6 IV;

@@ -167,7 +167,9 @@ TEST(Wrench, PointMassReducesToEq18AndEq20) {
 }
 
 TEST(Wrench, DegreeTwoTorqueIsNotNegligible) {
-  // DESIGN 4: the paper's Eq. 20 omits the C20/C22 torque (0.03-4 %); the Hessian form includes it.
+  // The paper's Eq. 20 omits the C20/C22 torque; the Hessian form includes it. At Bennu its median over
+  // attitudes and directions is 1 % of the point-mass torque at 1 km, 0.25 % at 2 km (docs/design.md
+  // section 4); here at 560 m it must exceed 0.03 %.
   const RigidBody<double> b = spacecraft();
   const auto d2 = Degree2<double>::from_ellipsoid(kMu, kA, kB, kC);
   const Vec3<double> r(400, -300, 250);

@@ -1,4 +1,4 @@
-// tse3gnc conventions, in one place (DESIGN.md section 2).
+// tse3gnc conventions, in one place (docs/design.md section 2).
 //
 // Units: SI everywhere (m, s, kg, rad, N, N m, m^3/s^2).
 // Frames: N  small-body inertial frame (origin at the body's centre of mass, equal to B at t = 0);
@@ -25,7 +25,7 @@ using Mat4 = Eigen::Matrix<S, 4, 4>;
 template <class S>
 using Mat6 = Eigen::Matrix<S, 6, 6>;
 
-/// Outcome of a step function: step functions never throw, they report (DESIGN section 6).
+/// Outcome of a step function: step functions never throw, they report (docs/design.md section 6).
 enum class Status : std::uint8_t {
   ok = 0,
   repaired,          ///< a covariance was not positive definite and has been repaired
@@ -60,9 +60,12 @@ inline const char* to_string(Status s) noexcept {
 }
 
 namespace tol {
-// Small-angle switch points, one per coefficient family. Below the switch a Taylor series in theta^2 is
-// used, with enough terms that its truncation error is below 1e-20 relative at the switch; above it the
-// closed form, whose cancellation error there is below 1e-15 relative (see lie/so3.hpp).
+// Small-angle switch points, one per coefficient family (docs/design.md sections 2-3). Below the switch a
+// Taylor series in theta^2 is used, with enough terms that its truncation error is below 1e-20 relative at
+// the switch; above it the closed form. At theta = 0.5 the closed forms' cancellation errors are 6e-15
+// ((t - sin t)/t^3), 2e-14 and 7e-13 (the second and third Q coefficients, which multiply terms smaller by
+// t^2 and t^3) and 1e-14 (the inverse-Jacobian coefficient), measured against mpmath; the functions built
+// from them stay within 1e-14 (exp, log) and 1e-12 (Jacobians) relative (tests/cpp/test_lie_accuracy.cpp).
 inline constexpr double exp_series = 1e-4;  ///< sin(t)/t, (1-cos t)/t^2: no cancellation, series only near 0
 inline constexpr double jac_series = 0.5;   ///< (t - sin t)/t^3 and the SE(3) Q coefficients
 inline constexpr double jacinv_series = 0.5;  ///< (1 - (t/2)cot(t/2))/t^2

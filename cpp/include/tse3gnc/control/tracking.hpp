@@ -1,46 +1,58 @@
-// Geometric tracking control on TSE(3): Morse-Lyapunov backstepping (paper Eq. 51-56, DESIGN.md section 7).
+// Geometric tracking control on TSE(3): Morse-Lyapunov backstepping (paper Eq. 51-56; the derivations are in
+// docs/design.md section 7).
 //
+// clang-format off
 // Errors (Eq. 51), every quantity in one stated frame:
-//   eps_R = R_ref^T R                       (S to S_ref)
-//   omega_err = omega - eps_R^T omega_ref   (in S; the reference rate transported into S)
-//   e = r - r_ref                           (in N),  v_err = v - R^T v_ref (in S),  e_dot = R v - v_ref = R
-//   v_err (N)
+//   eps_R     = R_ref^T R                   (S to S_ref)
+//   omega_err = omega - eps_R^T omega_ref   (in S: the reference rate carried into S)
+//   e         = r - r_ref                   (in N)
+//   v_err     = v - R^T v_ref               (in S)
+//   e_dot     = R v - v_ref = R v_err       (in N)
 // (the authors' code subtracts the inertial v_ref from the body-frame v: we never do).
 //
-// Rotational channel, exactly Eq. 56 (the paper's ad* term reduces to omega_err x J omega_err):
-//   psi_w = omega_err + k11 s(eps_R),  M = -J k11 s_dot - (J omega_err) x omega_err - J k21 psi_w.
+// Rotational channel, exactly Eq. 56 (its -ad* term reduces to -(J omega_err) x omega_err):
+//   psi_w = omega_err + k11 s(eps_R),
+//   M     = -J k11 s_dot - (J omega_err) x omega_err - J k21 psi_w.
 // With omega_ref = 0 this gives psi_w_dot = -k21 psi_w exactly (up to the gravity torque).
 //
 // Translational channel, selectable (the frame ambiguity of Eq. 51-56: eps_r is in N, eps_V uses the body v,
 // and l_dot = [s_dot; v_err] is exact only when both are in one frame):
-//   inertial (default)  backstepping in N: psi_v = e_dot + k12 e, F_N = -m k12 e_dot - m k22 psi_v - m kappa
-//   e,
-//                       F = R^T F_N. Then psi_v_dot = -k22 psi_v - kappa e exactly (up to gravity and a_ref).
-//   literal             Eq. 56 as printed, mixing frames: psi_v = v_err + k12 e,
-//                       F = -m k12 v_err - m v_err x omega_err - m k22 psi_v - m kappa eps_R^T e.
-//                       (The paper typesets the last term as eps_R e; eps_R^T e is the one that equals the
-//                       body- frame error R^T e when e is taken in S_ref, DESIGN section 7.)
-//   body                backstepping in S (left-invariant): e_S = R^T e, e_S_dot = v_err - omega x e_S,
-//                       psi_v = e_S_dot + k12 e_S, F chosen so that psi_v_dot = -k22 psi_v - kappa e_S; this
-//                       needs omega_dot, taken from the model J omega_dot = J omega x omega + M (+ modelled
-//                       gravity).
-// Why inertial is the default (measured on an independent model of the Bennu hover, perfect navigation):
-// inertial 1 % at 47 s with a 25 kN peak; literal 67 s; body also 47 s but a 630 kN peak, spent on turning
-// the body-frame error vector during the 2.8 rad/s tumble. This library's own figures are in the closed-loop
-// tests.
+//   inertial (default)  backstepping in N, where m e_ddot = F_N - m a_ref has no Coriolis terms:
+//                         psi_v = e_dot + k12 e,
+//                         F_N   = -m k12 e_dot - m k22 psi_v - m kappa e,   F = R^T F_N.
+//                       Then psi_v_dot = -k22 psi_v - kappa e exactly (up to gravity and a_ref).
+//   literal             Eq. 56 as printed, mixing frames:
+//                         psi_v = v_err + k12 e,
+//                         F     = -m k12 v_err - m v_err x omega_err - m k22 psi_v - m kappa eps_R^T e.
+//                       The paper typesets the last term as eps_R e; eps_R^T e is the one that equals the
+//                       body-frame error R^T e when e is expressed in S_ref.
+//   body                backstepping in S (left-invariant):
+//                         e_S = R^T e,  e_S_dot = v_err - omega x e_S,  psi_v = e_S_dot + k12 e_S,
+//                         F = m (omega x v_err + omega_dot x e_S + omega x e_S_dot - k12 e_S_dot
+//                                - k22 psi_v - kappa e_S),
+//                       so that psi_v_dot = -k22 psi_v - kappa e_S; omega_dot comes from the model
+//                       J omega_dot = J omega x omega + M (+ modelled gravity).
+// clang-format on
+// Why inertial is the default: on the Bennu hover with perfect navigation the literal channel takes 66.6 s
+// instead of 46.6 s to reach 1 % (README case-study table), and a body-frame channel, as fast on an
+// independent model of the loop, needed a peak force about 25 times larger, spent on turning the body-frame
+// error vector during the 2.8 rad/s tumble.
 //
 // Options beyond the paper: gravity compensation (subtract the modelled gravity wrench, computed by the
 // caller from the navigation state), feed-forward (the reference acceleration m a_ref, rotated into S, and
-// the exact rotational feed-forward for a moving attitude reference), force and torque limits (by norm or per
-// axis).
+// the exact rotational feed-forward for a moving attitude reference), force and torque limits (by norm or
+// per axis).
 //
+// clang-format off
 // Lyapunov function of the design (inertial and body channels; with perfect model, gravity compensated and
 // feed-forward on, or a static reference):
-//   V = Phi(eps_R) + |psi_w|^2 / (2 k11 k21) + kappa |e|^2 / 2 + |psi_v|^2 / 2,
+//   V     = Phi(eps_R) + |psi_w|^2 / (2 k11 k21) + kappa |e|^2 / 2 + |psi_v|^2 / 2,
 //   V_dot = -k11 |s|^2 + s.psi_w - |psi_w|^2 / k11 - kappa k12 |e|^2 - k22 |psi_v|^2
 //         = -k11 |s - psi_w/(2 k11)|^2 - 3 |psi_w|^2/(4 k11) - kappa k12 |e|^2 - k22 |psi_v|^2  <= 0,
 // from Phi_dot = s.omega_err (s is the gradient of Phi), omega_err = psi_w - k11 s, e_dot = psi_v - k12 e.
-// The weight 1/(k11 k21) on |psi_w|^2 is any value above 1/(4 k11 k21); this one leaves a margin of 4.
+// The coefficient c of |psi_w|^2 in V only needs c > 1/(8 k11 k21) for the (s, psi_w) part of V_dot to be
+// negative definite; c = 1/(2 k11 k21) leaves a factor 4.
+// clang-format on
 #pragma once
 
 #include <Eigen/Core>

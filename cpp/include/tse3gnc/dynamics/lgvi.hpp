@@ -1,5 +1,5 @@
-// The Lie-group variational integrator of Lee, Leok and McClamroch (DESIGN.md 4; T. Lee, M. Leok,
-// N. H. McClamroch, "Lie group variational integrators for the full body problem", CMAME 196, 2007), for
+// The Lie-group variational integrator of Lee, Leok and McClamroch (T. Lee, M. Leok, N. H. McClamroch, "Lie
+// group variational integrators for the full body problem", CMAME 196, 2007; docs/design.md section 4), for
 // the rigid spacecraft in a gravity field rotating about z. With h = dt, Pi = J omega_k + h/2 M_k:
 //   h Pi^ = F J_d - J_d F^T,  J_d = tr(J)/2 I - J          (implicit, F in SO(3))
 //   R_{k+1} = R_k F

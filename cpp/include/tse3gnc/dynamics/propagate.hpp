@@ -1,4 +1,4 @@
-// Integrator selection and multi-step propagation (DESIGN.md 4).
+// Integrator selection and multi-step propagation (docs/design.md section 4).
 #pragma once
 
 #include "tse3gnc/dynamics/lgvi.hpp"

@@ -1,5 +1,5 @@
-// Rigid-body equations of motion on TSE(3) (paper Eq. 11 with ad* from Eq. 13, DESIGN.md 3-4) and the
-// validation of a body's mass properties.
+// Rigid-body equations of motion on TSE(3) (paper Eq. 11 with ad* from Eq. 13, docs/design.md sections 3-4)
+// and the validation of a body's mass properties.
 //   g_dot = g V^,  I V_dot = ad*_V I V + u,  I = blockdiag(J, m I3),  V = [omega; v],  u = [M; F] (all in S)
 // which is J omega_dot = J omega x omega + M and m v_dot = m v x omega + F.
 #pragma once
@@ -66,7 +66,8 @@ inline BodyCheck check_body(const RigidBody<S>& body) noexcept {
   Eigen::SelfAdjointEigenSolver<Mat3<S>> es;
   es.computeDirect(Js, Eigen::EigenvaluesOnly);
   const Vec3<S> l = es.eigenvalues();  // ascending
-  // Relative to the largest moment: computeDirect returns ~1e-17 rather than 0 for diag(0, 1, 1) (issue 8).
+  // Relative to the largest moment, so that the test does not depend on J's units: computeDirect returns
+  // ~1e-17 rather than 0 for the singular diag(0, 1, 1), which an absolute threshold would accept.
   if (!(l(0) > S(1e-12) * l(2))) return BodyCheck::inertia_not_positive;
   if (l(0) + l(1) < l(2) * (1 - S(1e-12))) return BodyCheck::triangle_inequality;
   return BodyCheck::ok;

@@ -1,5 +1,6 @@
 // Classical fourth-order Runge-Kutta-Munthe-Kaas on SE(3) x R^6 (H. Munthe-Kaas, "High order Runge-Kutta
-// methods on manifolds", Appl. Numer. Math. 29, 1999), for comparison with the LGVI (DESIGN.md 4).
+// methods on manifolds", Appl. Numer. Math. 29, 1999), for comparison with the LGVI and for the filter's
+// prediction (docs/design.md section 4).
 // g = (R, r) evolves as g = g_0 exp(xi), xi_dot = dexp^-1_{-xi}(V) = V + 1/2 [xi, V] + 1/12 [xi, [xi, V]]
 // (the series truncated after the terms that order 4 needs), V = [omega; v] by Eq. 11 with the gravity
 // wrench evaluated at each stage's pose and time (the field rotates) and the control wrench held.
@@ -8,7 +9,7 @@
 #include <cmath>
 
 #include "tse3gnc/conventions.hpp"
-#include "tse3gnc/dynamics/lgvi.hpp"  // detail::wrench_N
+#include "tse3gnc/dynamics/lgvi.hpp"  // detail::wrench_cs, SpinPair, polish_rotation, finite_state
 #include "tse3gnc/dynamics/rigid_body.hpp"
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/lie/se3.hpp"

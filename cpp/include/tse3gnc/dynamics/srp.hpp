@@ -1,4 +1,4 @@
-// Solar radiation pressure on the spacecraft (DESIGN.md section 4, "beyond the paper"), as a wrench
+// Solar radiation pressure on the spacecraft (docs/design.md section 4, "beyond the paper"), as a wrench
 // u = [M; F] in S (moment about the centre of mass first), given R (S to N) and the sun direction in N.
 //
 // P(d) = P_1AU (1 AU/d)^2 with P_1AU = 4.56e-6 N/m^2. s = unit vector from the spacecraft to the sun.

@@ -6,7 +6,7 @@
 namespace tse3gnc {
 
 /// x = (g, V) in TSE(3): R maps S to N, r is the centre of mass in N, omega and v are in S
-/// (r_dot = R v, R_dot = R omega^). DESIGN section 2.
+/// (r_dot = R v, R_dot = R omega^). docs/design.md section 2.
 template <class S>
 struct State {
   Mat3<S> R = Mat3<S>::Identity();

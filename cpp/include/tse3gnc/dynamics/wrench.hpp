@@ -1,15 +1,18 @@
-// The gravity wrench on the extended spacecraft, written once for every field (DESIGN.md 4).
+// The gravity wrench on the extended spacecraft, written once for every field (docs/design.md section 4).
 //
-// Potential energy of the body to second order in its size (rho = offset of a mass element from the centre of
-// mass, int rho rho^T dm = tr(J)/2 I - J):
-//   V(x, R) = -int U(x + R rho) dm = -m U(x) - 1/2 tr(H(x) (tr(J)/2 I - J_B)),  J_B = R J R^T,
+// clang-format off
+// Potential energy of the body to second order in its size (rho = offset of a mass element from the centre
+// of mass, int rho rho^T dm = tr(J)/2 I - J):
+//   V(x, R) = -int U(x + R rho) dm = -m U(x) - 1/2 tr(H(x) (tr(J)/2 I - J_B)),   J_B = R J R^T,
 // with x the centre of mass in B and R = R_SB. For a harmonic field (tr H = 0) V = -m U + 1/2 tr(H J_B).
-//   Force  F_B = -grad_x V = m a - 1/2 grad tr(H J_B)
-//        = [point-mass part: the corrected Eq. 18, F = -(m mu/r^3)(x + 3/(m r^2)(J_B x + (tr J - 5 x^T J_B
-//        x/r^2) x/2))]
-//          + m (a - a_pm) - 1/2 grad tr(H_nc J_B)      (the last term from field.coupling_gradient)
-//   Torque M_S = -dV/dTheta for R -> R exp(Theta^):  M_S = sum eps_ijk (J H_S)_kj e_i,  H_S = R^T H R,
-//          which for U = mu/r is Eq. 20, 3 mu/r^5 (R^T x) x J (R^T x).
+//   Force   F_B = -grad_x V = m a - 1/2 grad tr(H J_B)
+//               = F_pm + m (a - a_pm) - 1/2 grad tr(H_nc J_B)   (the last term: field.coupling_gradient)
+//           with the point-mass part, the corrected Eq. 18,
+//               F_pm = -(m mu/r^3) (x + 3/(m r^2) (J_B x + (tr J - 5 x^T J_B x / r^2) x / 2)).
+//   Torque  M_S = -dV/dTheta for R -> R exp(Theta^):
+//               M_S = sum eps_ijk (J H_S)_kj e_i,   H_S = R^T H R,
+//           which for U = mu/r is Eq. 20, 3 mu/r^5 (R^T x) x J (R^T x).
+// clang-format on
 // Force and torque are therefore the exact derivatives of one energy V (tests check this by finite
 // differences), which the variational integrator needs for its conservation properties.
 #pragma once

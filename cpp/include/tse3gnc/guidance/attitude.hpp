@@ -14,7 +14,8 @@
 
 namespace tse3gnc::guidance {
 
-/// R = exp(Theta^), Theta = angle * axis (the paper's Tables read as rotation vectors, DESIGN section 9).
+/// R = exp(Theta^), Theta = angle * axis (the paper's Tables are read as rotation vectors, docs/design.md
+/// section 9).
 template <class S>
 inline Mat3<S> rotation_from_rotvec(const Vec3<S>& theta) noexcept {
   return so3::exp<S>(theta);

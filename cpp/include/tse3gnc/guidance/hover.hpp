@@ -1,10 +1,10 @@
 // Hover guidance: a fixed point in B (above the surface of the spinning body) or in N, and a constant
 // attitude.
 //
-// B spins about z at spin_rate: R_NB(t) = exp(spin_rate t e_z^) (DESIGN section 4). A point p_B fixed in B
-// moves in N on a circle: r = R_NB(t) p_B, v = w_b x r, a = w_b x (w_b x r), w_b = spin_rate e_z. The paper's
-// hover holds "a desired position in the inertial frame"; over a spinning body the useful hover is
-// body-fixed.
+// B spins about z at spin_rate: R_NB(t) = exp(spin_rate t e_z^) (docs/design.md section 4). A point p_B fixed
+// in B moves in N on a circle: r = R_NB(t) p_B, v = w_b x r, a = w_b x (w_b x r), w_b = spin_rate e_z. The
+// paper's hover holds "a desired position in the inertial frame"; over a spinning body the useful hover is
+// body-fixed (docs/design.md section 7).
 #pragma once
 
 #include <cmath>

@@ -6,9 +6,9 @@
 //               velocity: the paper's logic. The reference jumps from sample to sample (spacing 2 pi a / n).
 //               The search looks at the samples around the continuous closest point (closest_sample_near);
 //               the paper's brute-force search over all n is closest_sample (same answer, tested).
-//   continuous  the closest point of the ellipse itself, by Newton steps on the eccentric anomaly E from the
-//               anomaly of the spacecraft's projection onto the orbit plane (the right basin for e well below
-//               1).
+//   continuous  the closest point of the ellipse itself, by Newton steps on the eccentric anomaly E from
+//               the anomaly of the spacecraft's projection onto the orbit plane (the right basin for e well
+//               below 1).
 // Either way a = -mu r/|r|^3 at the reference point, for the controller's optional feed-forward.
 // Elements: a > 0, e in [0, 1), i, RAAN, argp (rad), M0 the mean anomaly at t = 0 (only used by
 // state_at_time). Perifocal to N: Rz(RAAN) Rx(i) Rz(argp).

@@ -1,4 +1,4 @@
-// The reference a guidance law hands to the tracking controller (DESIGN.md section 7).
+// The reference a guidance law hands to the tracking controller (docs/design.md section 7).
 #pragma once
 
 #include "tse3gnc/conventions.hpp"

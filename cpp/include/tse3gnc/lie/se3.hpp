@@ -1,9 +1,13 @@
-// SE(3): poses, hat/vee, exp/log, Ad, ad, ad*, left and right Jacobians and their inverses (DESIGN.md 3).
+// SE(3): poses, hat/vee, exp/log, Ad, ad, ad*, left and right Jacobians and their inverses (docs/design.md
+// section 3).
 //
+// clang-format off
 // Tangent vectors xi = [Theta; rho] and twists V = [omega; v]: rotation first.
-// xi^ = [Theta^ rho; 0 0];  exp(xi) = (exp(Theta), J_l(Theta) rho).
-// Ad_g = [R 0; t^R R];  ad_xi = [Theta^ 0; rho^ Theta^];  ad*_xi = ad_xi^T (paper Eq. 13; Eq. 14's signs are
-// wrong). J_l(xi) = sum_n ad_xi^n/(n+1)! = [J_l(Theta) 0; Q(Theta, rho) J_l(Theta)];  J_r(xi) = J_l(-xi).
+//   xi^     = [Theta^ rho; 0 0],        exp(xi) = (exp(Theta), J_l(Theta) rho)
+//   Ad_g    = [R 0; t^ R  R]
+//   ad_xi   = [Theta^ 0; rho^ Theta^],  ad*_xi = ad_xi^T   (paper Eq. 13; Eq. 14's signs are wrong)
+//   J_l(xi) = sum_n ad_xi^n/(n+1)! = [J_l(Theta) 0; Q(Theta, rho) J_l(Theta)],   J_r(xi) = J_l(-xi)
+// clang-format on
 #pragma once
 
 #include "tse3gnc/lie/so3.hpp"
@@ -112,7 +116,8 @@ inline Mat6<S> ad(const Vec6<S>& xi) noexcept {
   return A;
 }
 
-/// ad*_xi = ad_xi^T = [-Theta^ -rho^; 0 -Theta^] (DESIGN 3: the paper's Eq. 14 has sign errors).
+/// ad*_xi = ad_xi^T = [-Theta^ -rho^; 0 -Theta^] (the paper's Eq. 14 has sign errors; docs/design.md
+/// section 3).
 template <class S>
 inline Mat6<S> coad(const Vec6<S>& xi) noexcept {
   return ad<S>(xi).transpose();

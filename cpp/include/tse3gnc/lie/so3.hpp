@@ -1,4 +1,4 @@
-// SO(3): hat/vee, exp/log, left and right Jacobians and their inverses (DESIGN.md section 3).
+// SO(3): hat/vee, exp/log, left and right Jacobians and their inverses (docs/design.md section 3).
 //
 // Rotation vectors Theta = angle * axis (paper Eq. 5), R = exp(Theta^) (Eq. 8).
 // J_l(theta) = sum_n (theta^)^n/(n+1)!  so that exp(theta + d) = exp(J_l d) exp(theta) to first order;

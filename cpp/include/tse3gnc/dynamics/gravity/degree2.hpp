@@ -1,4 +1,4 @@
-// The degree-2 (C20, C22) field (DESIGN.md section 4; the paper's Eq. 15-16 corrected):
+// The degree-2 (C20, C22) field (docs/design.md section 4; the paper's Eq. 15-16 corrected):
 //   U = mu/r + mu R^2/r^3 [C20 (3 z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2],  C20, C22 dimensionless.
 // The non-central part is written as a solid harmonic mu x^T Q x / r^5 with the traceless
 // Q = R^2 diag(3 C22 - C20/2, -3 C22 - C20/2, C20), so all derivatives are short closed forms.
@@ -19,7 +19,7 @@ struct Degree2 : FieldBase<Degree2<S>, S> {
   }
 
   /// The degree-2 field of a homogeneous ellipsoid with semi-axes a >= b >= c (x along a):
-  /// C20 R^2 = (2c^2 - a^2 - b^2)/10, C22 R^2 = (a^2 - b^2)/20, R = a (DESIGN.md 4).
+  /// C20 R^2 = (2c^2 - a^2 - b^2)/10, C22 R^2 = (a^2 - b^2)/20, R = a (docs/design.md section 4).
   static Degree2 from_ellipsoid(S mu, S a, S b, S c) noexcept {
     S c20, c22, r_ref;
     ellipsoid_coefficients(a, b, c, c20, c22, r_ref);

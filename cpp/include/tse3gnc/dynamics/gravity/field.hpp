@@ -1,4 +1,4 @@
-// The common interface of the gravity fields (DESIGN.md section 4), as a CRTP base.
+// The common interface of the gravity fields (docs/design.md section 4), as a CRTP base.
 //
 // Every field is expressed in the small-body frame B. U > 0 is the gravitational potential (per unit mass),
 // a = +grad U the acceleration and H = Hess U its Hessian. A derived class provides

@@ -1,4 +1,4 @@
-// The field of a point mass (or a sphere, outside it): U = mu/r (DESIGN.md section 4).
+// The field of a point mass (or a sphere, outside it): U = mu/r (docs/design.md section 4).
 #pragma once
 
 #include "tse3gnc/dynamics/gravity/field.hpp"

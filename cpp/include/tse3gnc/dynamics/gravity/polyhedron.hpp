@@ -158,10 +158,15 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     }
   }
 
-  /// grad_x tr((H - H_pm) J) for a symmetric J (field.hpp), from H = G rho (sum_e E_e L_e - sum_f F_f
-  /// omega_f): grad L_e = 2 e (u_i + u_j)/(s^2 - e^2), u the unit vectors from x to the edge ends, s = r_i +
-  /// r_j; grad omega_f = sum over the face's edges (p, q) of (r_p x r_q)(r_p + r_q)/(r_p r_q (r_p r_q +
-  /// r_p.r_q)), r = corner - x (the field of a unit current around the face); minus the point-mass part.
+  // clang-format off
+  /// grad_x tr((H - H_pm) J) for a symmetric J (field.hpp), minus the point-mass part, from
+  ///   H = G rho (sum_e E_e L_e - sum_f F_f omega_f):
+  ///   grad L_e     = 2 e (u_i + u_j) / (s^2 - e^2),
+  ///                  u the unit vectors from x to the edge ends, s = r_i + r_j;
+  ///   grad omega_f = sum over the face's edges (p, q) of
+  ///                  (r_p x r_q)(r_p + r_q) / (r_p r_q (r_p r_q + r_p.r_q)),
+  ///                  r = corner - x (the field of a unit current around the face).
+  // clang-format on
   Vec3<S> coupling_gradient(const Vec3<S>& x, const Mat3<S>& J) const noexcept {
     const Data& D = *d_;
     Block gx = Block::Zero(), gy = gx, gz = gx;

@@ -1,4 +1,4 @@
-// Spherical-harmonic gravity of degree and order n (DESIGN.md section 4, "beyond the paper"):
+// Spherical-harmonic gravity of degree and order n (docs/design.md section 4, "beyond the paper"):
 //   U = mu/R sum_{n,m} (C_nm V_nm + S_nm W_nm),  V_nm + i W_nm = (R/r)^(n+1) P_nm(sin phi) e^(i m lambda),
 // with the unnormalized associated Legendre functions P_nm (no Condon-Shortley phase), so that degree 2 is
 // exactly Degree2's U = mu/r + mu R^2/r^3 [C20 (3z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2].
