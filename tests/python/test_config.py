@@ -9,8 +9,10 @@ import copy
 import numpy as np
 import pytest
 
-import tse3gnc
 from tse3gnc import _core, config, guidance, lie
+from tse3gnc import control as tcontrol
+from tse3gnc import dynamics as tdynamics
+from tse3gnc import gravity as tgravity
 from tse3gnc.results import summarize
 from tse3gnc.run import closed_loop, postprocess, run, sim_config
 from tse3gnc.scenario import Scenario, ScenarioError
@@ -75,7 +77,7 @@ def test_with_overrides_accepts_unit_suffixed_spellings():
 def test_one_rotation_check_and_tolerance():
     assert lie.ROTATION_TOL == 1e-6
     cfg = sim_config(short())
-    for eps, ok in ((5e-7, True), (2e-6, False)):
+    for eps, ok in ((4e-7, True), (2e-6, False)):  # R^T R - I is about 2 eps
         R = np.eye(3)
         R[0, 0] += eps
         x0 = cfg.x0
@@ -168,9 +170,9 @@ def test_euler_convention_is_the_guidance_one():
 def test_complex_inertia_is_refused_not_truncated():
     J = np.array([4.97 + 1e-3j, 6.16, 8.37])
     with pytest.raises(TypeError, match="real numbers"):
-        tse3gnc.control.TrackingController(60.0, J, (1.0, 1.0), (1.0, 0.1), 0.001, (1.2, 1.1, 1.0))
+        tcontrol.TrackingController(60.0, J, (1.0, 1.0), (1.0, 0.1), 0.001, (1.2, 1.1, 1.0))
     with pytest.raises(TypeError, match="real numbers"):
-        tse3gnc.dynamics.RigidBody(60.0, J)
+        tdynamics.RigidBody(60.0, J)
     with pytest.raises(TypeError, match="real numbers"):
         sim.ClosedLoopConfig().set_body(60.0, J)
     with pytest.raises(ScenarioError, match=r"\[spacecraft\] inertia_kgm2: expected a list"):
@@ -180,9 +182,9 @@ def test_complex_inertia_is_refused_not_truncated():
 def test_srp_model_is_called_plates_everywhere():
     s = Scenario.load("bennu_realistic").with_overrides(top={"duration_s": 1.0})
     assert s.srp.model == "plates"
-    assert isinstance(sim_config(s).srp, tse3gnc.gravity.SrpPlates)
+    assert isinstance(sim_config(s).srp, tgravity.SrpPlates)
     old = s.with_overrides(srp={"model": "box"})  # the former name is still read
-    assert isinstance(sim_config(old).srp, tse3gnc.gravity.SrpPlates)
+    assert isinstance(sim_config(old).srp, tgravity.SrpPlates)
 
 
 def test_postprocess_is_public_and_closed_loop_matches_run():

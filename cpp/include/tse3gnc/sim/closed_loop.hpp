@@ -1,4 +1,4 @@
-// The closed loop (docs/design.md, "Closed loop"): truth, sensors, filter, guidance and control at their
+// The closed loop (docs/design.md section 8): truth, sensors, filter, guidance and control at their
 // rates.
 //
 //   truth       LGVI at truth_dt with the extended-body gravity wrench of the true field and the true body,

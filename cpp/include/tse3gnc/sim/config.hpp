@@ -1,4 +1,4 @@
-// The closed-loop configuration (docs/design.md, "Closed loop"): one struct, its enums, and its range checks.
+// The closed-loop configuration (docs/design.md section 8): one struct, its enums, and its range checks.
 //
 // This is the only place the configuration is range-checked. first_invalid(config) returns the first
 // offending field (its C++ member path, an element index for vectors, and the expected form); the closed
@@ -8,7 +8,7 @@
 //   mass properties: dynamics::check_body (rigid_body.hpp), rotations: so3::is_rotation (so3.hpp, 1e-6),
 //   rates: truth_steps_per_filter_step (here, 1e-9 relative).
 // Adding a field: the struct member and its check here, its key in python/tse3gnc/schema.py, one line in
-// bindings/sim.cpp (see docs/design.md).
+// bindings/sim.cpp (docs/design.md section 10).
 #pragma once
 
 #include <cmath>

@@ -1,0 +1,506 @@
+"""
+Closed-loop simulation
+"""
+from __future__ import annotations
+import numpy
+import numpy.typing
+import tse3gnc._core.control
+import tse3gnc._core.dynamics
+import typing
+__all__: list[str] = ['ClosedLoop', 'ClosedLoopConfig', 'FilterType', 'Measurement', 'Nav', 'SensorFaults', 'Status', 'Termination', 'truth_steps_per_filter_step']
+class Status:
+    """
+    Outcome of a filter or integrator step (tse3gnc::Status, conventions.hpp).
+    
+    Members:
+    
+      ok
+    
+      repaired
+    
+      rejected
+    
+      non_finite_input
+    
+      gated
+    
+      inside_body
+    
+      not_converged
+    
+      invalid_argument
+    """
+    __members__: typing.ClassVar[dict[str, Status]]
+    gated: typing.ClassVar[Status]
+    inside_body: typing.ClassVar[Status]
+    invalid_argument: typing.ClassVar[Status]
+    non_finite_input: typing.ClassVar[Status]
+    not_converged: typing.ClassVar[Status]
+    ok: typing.ClassVar[Status]
+    rejected: typing.ClassVar[Status]
+    repaired: typing.ClassVar[Status]
+    @typing.overload
+    def __eq__(self, other: Status) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Status) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Nav:
+    """
+    What guidance and control see: the filter's estimate or the truth.
+    
+    Members:
+    
+      estimate
+    
+      truth
+    """
+    __members__: typing.ClassVar[dict[str, Nav]]
+    estimate: typing.ClassVar[Nav]
+    truth: typing.ClassVar[Nav]
+    @typing.overload
+    def __eq__(self, other: Nav) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Nav) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class FilterType:
+    """
+    The navigation filter of the loop.
+    
+    Members:
+    
+      ukf
+    
+      ekf
+    
+      iekf
+    """
+    __members__: typing.ClassVar[dict[str, FilterType]]
+    ekf: typing.ClassVar[FilterType]
+    iekf: typing.ClassVar[FilterType]
+    ukf: typing.ClassVar[FilterType]
+    @typing.overload
+    def __eq__(self, other: FilterType) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: FilterType) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Measurement:
+    """
+    The sensor model (filter/measurement.hpp).
+    
+    Members:
+    
+      pose
+    
+      se3_log
+    """
+    __members__: typing.ClassVar[dict[str, Measurement]]
+    pose: typing.ClassVar[Measurement]
+    se3_log: typing.ClassVar[Measurement]
+    @typing.overload
+    def __eq__(self, other: Measurement) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Measurement) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Termination:
+    """
+    Why a run ended.
+    
+    Members:
+    
+      running
+    
+      completed
+    
+      truth_failed
+    
+      collision
+    
+      bad_config
+    """
+    __members__: typing.ClassVar[dict[str, Termination]]
+    bad_config: typing.ClassVar[Termination]
+    collision: typing.ClassVar[Termination]
+    completed: typing.ClassVar[Termination]
+    running: typing.ClassVar[Termination]
+    truth_failed: typing.ClassVar[Termination]
+    @typing.overload
+    def __eq__(self, other: Termination) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Termination) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class SensorFaults:
+    """
+    Sensor faults at the filter rate; start times < 0 disable a window.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def burst_duration(self) -> float:
+        ...
+    @burst_duration.setter
+    def burst_duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def burst_factor(self) -> float:
+        ...
+    @burst_factor.setter
+    def burst_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def burst_start(self) -> float:
+        ...
+    @burst_start.setter
+    def burst_start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def dropout_probability(self) -> float:
+        ...
+    @dropout_probability.setter
+    def dropout_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_probability(self) -> float:
+        ...
+    @outlier_probability.setter
+    def outlier_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def outlier_sigma(self) -> float:
+        ...
+    @outlier_sigma.setter
+    def outlier_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stuck_duration(self) -> float:
+        ...
+    @stuck_duration.setter
+    def stuck_duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stuck_start(self) -> float:
+        ...
+    @stuck_start.setter
+    def stuck_start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ClosedLoopConfig:
+    """
+    The closed-loop configuration (sim/config.hpp), in SI units.
+    """
+    body: tse3gnc._core.dynamics.RigidBody
+    control: tse3gnc._core.control.TrackingOptions
+    faults: SensorFaults
+    field: typing.Any
+    filter: FilterType
+    gains: tse3gnc._core.control.TrackingGains
+    guidance: typing.Any
+    measurement: Measurement
+    method: tse3gnc._core.dynamics.Method
+    nav: Nav
+    reject_stale: bool
+    srp: typing.Any
+    stop_on_collision: bool
+    truth_body: tse3gnc._core.dynamics.RigidBody
+    truth_field: typing.Any
+    truth_process_noise: bool
+    x0: tse3gnc._core.dynamics.State
+    def __copy__(self) -> ClosedLoopConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> ClosedLoopConfig:
+        ...
+    def __init__(self) -> None:
+        ...
+    def first_invalid(self) -> typing.Any:
+        """
+        The first out-of-range field as (field, index, expected), index -1 for a scalar; None if valid.
+        """
+    def set_body(self, mass: typing.SupportsFloat | typing.SupportsIndex, inertia: typing.Any, truth_only: bool = False) -> None:
+        """
+        Set body and truth_body (truth_only: truth_body) from a mass and a (3, 3) inertia or (3,) principal moments, unchecked: first_invalid() and ClosedLoop check them (dynamics::check_body).
+        """
+    @property
+    def P0_sigma(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @P0_sigma.setter
+    def P0_sigma(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[12, 1]"]) -> None:
+        ...
+    @property
+    def Q_sigma(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @Q_sigma.setter
+    def Q_sigma(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[12, 1]"]) -> None:
+        ...
+    @property
+    def R_sigma(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @R_sigma.setter
+    def R_sigma(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[12, 1]"]) -> None:
+        ...
+    @property
+    def alpha(self) -> float:
+        """
+        The UKF's sigma-point spread (state, noise and measurement alike; config.ukf.alpha in errors).
+        """
+    @alpha.setter
+    def alpha(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+    @bias.setter
+    def bias(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[12, 1]"]) -> None:
+        ...
+    @property
+    def duration(self) -> float:
+        ...
+    @duration.setter
+    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def filter_dt(self) -> float:
+        ...
+    @filter_dt.setter
+    def filter_dt(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_probability(self) -> float:
+        ...
+    @gate_probability.setter
+    def gate_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_recovery_after(self) -> int:
+        ...
+    @gate_recovery_after.setter
+    def gate_recovery_after(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def spin_rate(self) -> float:
+        ...
+    @spin_rate.setter
+    def spin_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def substeps(self) -> int:
+        ...
+    @substeps.setter
+    def substeps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sun_direction_N(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @sun_direction_N.setter
+    def sun_direction_N(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def sun_distance(self) -> float:
+        ...
+    @sun_distance.setter
+    def sun_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def surface_semi_axes(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @surface_semi_axes.setter
+    def surface_semi_axes(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def truth_dt(self) -> float:
+        ...
+    @truth_dt.setter
+    def truth_dt(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ClosedLoop:
+    """
+    The closed loop of docs/design.md, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
+    sensors, the navigation filter config.filter (UKF, EKF or invariant EKF on the same model), guidance and the
+    tracking controller at the filter rate.
+    
+    ClosedLoop(config: ClosedLoopConfig) raises ValueError naming the first out-of-range field. advance(n) runs
+    up to n filter steps without the GIL and returns how many ran; results() returns the recorded arrays: err is
+    every filter's error in the common TSE(3) frame [log(g_hat^-1 g); V - V_hat]; err_filter, sigma and nees are
+    in the filter's own error coordinates (the same as err for the UKF and the EKF).
+    """
+    def __init__(self, config: ClosedLoopConfig) -> None:
+        ...
+    def advance(self, n: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def reference_orbit(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    def results(self) -> dict:
+        ...
+    @property
+    def collided(self) -> bool:
+        ...
+    @property
+    def config(self) -> ClosedLoopConfig:
+        ...
+    @property
+    def done(self) -> bool:
+        ...
+    @property
+    def steps_done(self) -> int:
+        ...
+    @property
+    def steps_total(self) -> int:
+        ...
+    @property
+    def termination(self) -> Termination:
+        ...
+    @property
+    def wall_s(self) -> float:
+        ...
+def truth_steps_per_filter_step(filter_dt: typing.SupportsFloat | typing.SupportsIndex, truth_dt: typing.SupportsFloat | typing.SupportsIndex) -> int:
+    """
+    round(filter_dt / truth_dt) if that is a whole number >= 1 within 1e-9 (relative), else 0.
+    """
