@@ -20,7 +20,7 @@ from pathlib import Path
 
 from distributed import Client, LocalCluster
 
-import tse3gnc.montecarlo as mc
+import tse3gnc.campaign as mc
 from tse3gnc.scenario import Scenario
 
 DISP = {
@@ -34,7 +34,7 @@ def report(name: str, value: float, unit: str) -> None:
 
 
 def _warm() -> bool:
-    import tse3gnc.montecarlo  # noqa: F401  (imports numpy, the C++ module and the package)
+    import tse3gnc.campaign  # noqa: F401  (imports numpy, the C++ module and the package)
 
     return True
 

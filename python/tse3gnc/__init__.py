@@ -26,8 +26,8 @@ __version__ = "0.1.0"
 
 
 def montecarlo(*args: Any, **kwargs: Any) -> dict[str, Any]:
-    """A Monte Carlo campaign on Dask (see tse3gnc.montecarlo.montecarlo); imported on first use."""
-    from .montecarlo import montecarlo as _mc
+    """A Monte Carlo campaign on Dask (see tse3gnc.campaign.montecarlo); imported on first use."""
+    from .campaign import montecarlo as _mc
 
     return _mc(*args, **kwargs)
 

@@ -68,7 +68,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_mc(args: argparse.Namespace) -> int:
-    from .montecarlo import montecarlo
+    from .campaign import montecarlo
 
     summary = montecarlo(
         args.scenario,

@@ -119,6 +119,8 @@ def apply(cfg: dict[str, Any], d: Draw, rng: np.random.Generator | None = None) 
                     f"[dispersions] {k}_rel: the {grav['model']!r} gravity model has no {k} to disperse "
                     "(only degree2 does)"
                 )
+            if float(grav[k]) == 0.0:
+                continue  # a relative dispersion of zero is zero (and the loop's truth scale would be 0/0)
             truth[k] = float(grav[k]) * float(d[k])
     if truth:
         out["truth"] = truth

@@ -11,7 +11,7 @@ from . import _core
 from .results import Result, summarize
 from .scenario import Scenario
 
-__all__ = ["run", "sim_config", "rotation_from_rotvec", "rotation_from_euler_xyz"]
+__all__ = ["run", "sim_config", "postprocess", "rotation_from_rotvec", "rotation_from_euler_xyz"]
 
 
 #: The navigation filters of the closed loop and their C++ loop classes (tse3gnc._core.sim).
@@ -179,7 +179,9 @@ def sim_config(
     return out
 
 
-def _postprocess(raw: dict[str, Any], cfg: dict[str, Any]) -> dict[str, np.ndarray]:
+def postprocess(raw: dict[str, Any], cfg: dict[str, Any]) -> dict[str, np.ndarray]:
+    """The closed loop's raw record with the derived arrays run() and campaigns use (body-frame positions,
+    measurement parts, configuration scalars)."""
     data: dict[str, Any] = {k: np.asarray(v) for k, v in raw.items()}
     t = data["t"]
     w = cfg["spin_rate"]
@@ -239,7 +241,7 @@ def run(
     else:
         loop.advance(total)
     raw = loop.results()
-    data = _postprocess(raw, cfg)
+    data = postprocess(raw, cfg)
     if cfg["guidance_mode"] == "orbit":
         data["orbit_N"] = np.asarray(loop.reference_orbit())
     summary = summarize(data, scenario.name, int(seed), cfg["nav"])

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import tse3gnc.montecarlo as mc
+import tse3gnc.campaign as mc
 from tse3gnc import dispersions
+from tse3gnc.filter import chi2_interval, chi2_quantile
 from tse3gnc.scenario import Scenario
 
 # --------------------------------------------------------------------------------------------------
@@ -24,21 +25,22 @@ from tse3gnc.scenario import Scenario
 
 @pytest.mark.parametrize("dof", [1, 2, 3, 12, 24, 120, 1200, 12000, 120000])
 def test_chi2_quantile_matches_scipy(dof):
+    # The campaign's bands come from the bound C++ functions (cpp/include/tse3gnc/filter/consistency.hpp).
     stats = pytest.importorskip("scipy.stats")
     for p in (1e-6, 0.001, 0.025, 0.3, 0.5, 0.7, 0.975, 0.999, 1 - 1e-6):
         want = stats.chi2.ppf(p, dof)
-        got = mc.chi2_quantile(p, dof)
+        got = float(chi2_quantile(p, dof))
         assert got == pytest.approx(want, rel=1e-10), (p, dof)
 
 
 def test_chi2_mean_band_is_the_chi2_of_the_sum():
     stats = pytest.importorskip("scipy.stats")
     for n in (1, 7, 100, 1000):
-        lo, hi = mc.chi2_mean_band(12, n)
+        lo, hi = chi2_interval(12, n)
         want = stats.chi2.ppf([0.025, 0.975], 12 * n) / n
         assert (lo, hi) == pytest.approx(tuple(want), rel=1e-10)
-    with pytest.raises(ValueError, match="'p'"):
-        mc.chi2_quantile(1.0, 3)
+    with pytest.raises(ValueError, match="'level'"):
+        chi2_interval(12, 3, 1.0)
 
 
 def _gaussian_nees(rng, runs, steps, scale=1.0, dim=12):
@@ -79,16 +81,17 @@ def test_nees_band_detects_an_optimistic_filter():
     assert np.mean(c["mean"] < c["lo"]) > 0.9
 
 
-def test_envelope_quantiles_match_numpy_nanquantile():
+def test_consistency_from_sums_equals_the_direct_one():
+    # The mergeable form (per-sample sums and counts) gives the same band test as the (runs, K) array.
     rng = np.random.default_rng(4)
-    x = rng.standard_normal((37, 300))
-    x[rng.random(x.shape) < 0.2] = np.nan  # runs that stopped early leave NaN
-    x[:, 3] = np.nan
-    x[:36, 4] = np.nan
-    with np.errstate(invalid="ignore"), pytest.warns(RuntimeWarning):
-        want = np.nanquantile(x, [0.05, 0.5, 0.95], axis=0)
-    got = mc._nanquantile_cols(x, (0.05, 0.5, 0.95))
-    np.testing.assert_allclose(got, want, rtol=1e-13, atol=0, equal_nan=True)
+    x = _gaussian_nees(rng, runs=30, steps=200)
+    x[rng.random(x.shape) < 0.2] = np.nan
+    a = mc.consistency(x, dof=12)
+    fin = np.isfinite(x)
+    b = mc.statistics.consistency_from_sums(np.where(fin, x, 0).sum(0), fin.sum(0), dof=12)
+    for k in ("mean", "lo", "hi", "inside", "count"):
+        np.testing.assert_array_equal(a[k], b[k])
+    assert a["fraction"] == b["fraction"]
 
 
 # --------------------------------------------------------------------------------------------------
@@ -275,7 +278,7 @@ def test_campaign_runs_the_chosen_filter(tmp_path):
 _CHILD = textwrap.dedent(
     """
     import sys
-    import tse3gnc.montecarlo as mc
+    import tse3gnc.campaign as mc
     from tse3gnc.scenario import Scenario
     disp = {disp!r}
     s = Scenario.load("bennu").with_overrides(top={{"duration_s": {duration}}}, dispersions=disp)
@@ -365,3 +368,16 @@ def test_a_killed_worker_has_its_runs_retried(tmp_path):
     ref = tmp_path / "ref"
     mc.montecarlo(s, runs, workers=0, out=ref, seed=4, progress=False, figures=False)
     _assert_same_runs(_runs(ref), _runs(out))
+
+
+@needs_sim
+def test_c20_dispersion_of_a_zero_nominal_c20_is_finite():
+    # Regression (issue 13 item 4): a relative C20 dispersion of a body whose nominal C20 is 0 made the
+    # truth's scale 0/0 = NaN. The dispersed value of a zero coefficient is zero: the run stays finite and
+    # equals the undispersed one.
+    s = Scenario.load("bennu").with_overrides(top={"duration_s": 5.0}, gravity={"c20": 0.0})
+    d = s.with_overrides(dispersions={"c20_rel": 0.2})
+    a = mc.simulate(s, seed=1, index=0)
+    b = mc.simulate(d, seed=1, index=0)
+    assert np.all(np.isfinite(b["pos_err"])) and np.all(np.isfinite(b["nees"]))
+    np.testing.assert_array_equal(a["pos_err"], b["pos_err"])
