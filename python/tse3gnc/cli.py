@@ -1,4 +1,4 @@
-"""Command line: ``tse3gnc run``, ``tse3gnc mc``, ``tse3gnc demo``, ``tse3gnc scenarios``."""
+"""Command line: ``tse3gnc run``, ``mc``, ``report``, ``demo``, ``scenarios``."""
 
 from __future__ import annotations
 
@@ -80,7 +80,18 @@ def _cmd_mc(args: argparse.Namespace) -> int:
         nav=args.nav,
         progress=not args.quiet,
         filter=args.filter,
+        retention=args.retention,
+        batch=args.batch,
+        figures=not args.no_figures,
     )
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .campaign import report
+
+    summary = report(args.store, figures=not args.no_figures)
     print(json.dumps(summary, indent=2))
     return 0
 
@@ -148,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     g = m.add_mutually_exclusive_group()
     g.add_argument("--workers", type=int, default=None, help="local worker processes (default: cores)")
     g.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
-    m.add_argument("--out", default=None, help="campaign folder (default mc_<scenario>)")
+    m.add_argument("--out", default=None, help="campaign folder or fsspec URL (default mc_<scenario>)")
     m.add_argument("--seed", type=int, default=0, help="master seed")
     m.add_argument("--nav", choices=("ukf", "truth"), default=None)
     m.add_argument(
@@ -157,8 +168,21 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help="navigation filter (default: the scenario's)",
     )
+    m.add_argument(
+        "--retention",
+        choices=("summary", "decimated", "full"),
+        default=None,
+        help="what the store keeps per run (default: the scenario's [dispersions] retention, or decimated)",
+    )
+    m.add_argument("--batch", type=int, default=None, help="runs per Dask task (default: guided, <= 32)")
+    m.add_argument("--no-figures", action="store_true")
     m.add_argument("--quiet", action="store_true")
     m.set_defaults(fn=_cmd_mc)
+
+    rp = sub.add_parser("report", help="statistics and figures of a campaign store, without re-running")
+    rp.add_argument("store", help="a campaign folder (or URL) of tse3gnc mc, or its campaign.zarr")
+    rp.add_argument("--no-figures", action="store_true")
+    rp.set_defaults(fn=_cmd_report)
 
     d = sub.add_parser("demo", help="the paper's two case studies (and a flight-like variant), end to end")
     d.add_argument("--out", default="results")

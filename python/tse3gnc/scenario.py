@@ -207,6 +207,9 @@ _SCHEMA: dict[str, list[_Key]] = {
         _Key("c20_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
         _Key("c22_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
         _Key("mu_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
+        _Key(
+            "retention", "str", required=False, default="decimated", choices=("summary", "decimated", "full")
+        ),
     ],
 }
 
@@ -498,7 +501,10 @@ class Scenario:
                     raise ScenarioError(f"[{table}]: missing table")
             if not isinstance(sub, Mapping):
                 raise ScenarioError(f"[{table}]: expected a table, got {sub!r}")
-            cfg[table] = _parse_table(sub, table)
+            paths = {k: v for k, v in sub.items() if table == "dispersions" and "." in k}
+            cfg[table] = _parse_table({k: v for k, v in sub.items() if k not in paths}, table)
+            if table == "dispersions":  # "table.key" entries disperse any key: tse3gnc.dispersions
+                cfg[table]["paths"] = copy.deepcopy(paths)
         _validate(cfg)
         return cls(config=cfg, source=source, raw=copy.deepcopy(dict(raw)))
 

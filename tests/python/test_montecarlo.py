@@ -177,26 +177,43 @@ DISP = {
     "sigma_theta_deg": 5.0, "sigma_r_m": 50.0, "sigma_omega_dps": 1.0, "sigma_v_mps": 0.05,
     "mass_rel": 0.05, "inertia_rel": 0.05, "mu_rel": 0.05, "c20_rel": 0.2, "c22_rel": 0.2,
 }  # fmt: skip
+#: Per-run variables that measure time, not results.
+TIMINGS = ("setup_s", "loop_s", "post_s", "worker_s", "store_s")
 
 
 def _small(duration: float = 20.0) -> Scenario:
     return Scenario.load("bennu").with_overrides(top={"duration_s": duration}, dispersions=DISP)
 
 
-def _runs(folder: Path) -> dict[int, dict]:
-    return {i: mc.load_run(p) for i, p in mc.finished_runs(folder).items()}
+def _runs(folder: Path):
+    return mc.open_campaign(folder)[0].load()
 
 
-def _assert_same_runs(a: dict[int, dict], b: dict[int, dict]) -> None:
-    assert sorted(a) == sorted(b)
-    for i in a:
-        for k, v in a[i].items():
-            if k == "summary":
-                sa = {x: y for x, y in v.items() if x not in ("wall_s", "worker_s")}
-                sb = {x: y for x, y in b[i][k].items() if x not in ("wall_s", "worker_s")}
-                assert sa == sb, (i, k)
-            else:
-                np.testing.assert_array_equal(v, b[i][k], err_msg=f"run {i} {k}")
+def _committed(folder: Path) -> int:
+    from tse3gnc.campaign.storage import Store, store_url
+
+    try:
+        return Store(store_url(folder)).committed
+    except (mc.CampaignError, FileNotFoundError, KeyError):
+        return 0
+
+
+def _assert_same_runs(a, b) -> None:
+    """Two per-run Datasets hold the same runs with identical results (timings aside)."""
+    np.testing.assert_array_equal(a["run"].values, b["run"].values)
+    assert set(a.data_vars) == set(b.data_vars)
+    for k in a.data_vars:
+        if k not in TIMINGS:
+            np.testing.assert_array_equal(a[k].values, b[k].values, err_msg=k)
+
+
+def _assert_same_stats(folder_a: Path, folder_b: Path) -> None:
+    """The merged statistics of two campaigns are identical (every variable of the time Dataset; the
+    double-double parts themselves may differ in their low words, not in what they round to)."""
+    sa, sb = mc.open_campaign(folder_a)[1], mc.open_campaign(folder_b)[1]
+    assert set(sa.data_vars) == set(sb.data_vars)
+    for k in sa.data_vars:
+        np.testing.assert_array_equal(sa[k].values, sb[k].values, err_msg=k)
 
 
 @needs_sim
@@ -206,12 +223,13 @@ def test_runs_identical_with_one_and_two_workers(tmp_path):
     mc.montecarlo(s, runs=6, workers=1, out=tmp_path / "w1", seed=7, progress=False, figures=False)
     two = mc.montecarlo(s, runs=6, workers=2, out=tmp_path / "w2", seed=7, progress=False, batch=1)
     r0, r1, r2 = (_runs(tmp_path / w) for w in ("w0", "w1", "w2"))
-    assert len(r0) == 6
+    assert r0.sizes["run"] == 6
     _assert_same_runs(r0, r1)
     _assert_same_runs(r0, r2)
+    _assert_same_stats(tmp_path / "w0", tmp_path / "w2")
     # the dispersions really differ between runs, and the runs with them
-    assert len({float(r["disp_mass"]) for r in r0.values()}) == 6
-    assert len({float(r["pos_err"][0]) for r in r0.values()}) == 6
+    assert len(set(r0["mass_scale"].values.tolist())) == 6
+    assert len(set(r0["pos_err"].values[:, 0].tolist())) == 6
     # a small campaign on a LocalCluster: its summary and figures
     assert two["workers"] == 2 and two["runs"] == 6 and two["runs_new"] == 6 and two["failed"] == {}
     for key in ("scenario", "seed", "runs", "converged_fraction", "t_pos_5pct_s", "mean_nees", "mean_nis",
@@ -228,9 +246,12 @@ def test_runs_identical_with_one_and_two_workers(tmp_path):
     _assert_same_runs(r0, _runs(tmp_path / "w2"))
     # extending a campaign keeps the first runs and adds runs that equal a fresh campaign's
     mc.montecarlo(s, runs=8, workers=0, out=tmp_path / "w0", seed=7, progress=False, figures=False)
+    mc.montecarlo(s, runs=8, workers=0, out=tmp_path / "f8", seed=7, progress=False, figures=False)
     r8 = _runs(tmp_path / "w0")
-    assert sorted(r8) == list(range(8))
-    _assert_same_runs({i: r8[i] for i in range(6)}, r0)
+    assert r8["run"].values.tolist() == list(range(8))
+    _assert_same_runs(r8.isel(run=slice(0, 6)), r0)
+    _assert_same_runs(r8, _runs(tmp_path / "f8"))
+    _assert_same_stats(tmp_path / "w0", tmp_path / "f8")  # extended in two steps = all at once
 
 
 @needs_sim
@@ -244,20 +265,24 @@ def test_manifest_mismatch_is_a_clear_error(tmp_path):
     other = s.with_overrides(dispersions={"mass_rel": 0.1})
     with pytest.raises(mc.CampaignError, match=r"scenario configuration"):
         mc.montecarlo(other, runs=1, workers=0, out=tmp_path, seed=1, progress=False)
+    with pytest.raises(mc.CampaignError, match=r"retention policy: 'decimated' there, 'full' here"):
+        mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=1, progress=False, retention="full")
     pan = Scenario.load("pan").with_overrides(top={"duration_s": 5.0})
     with pytest.raises(mc.CampaignError, match=r"scenario: 'bennu' there, 'pan' here"):
         mc.montecarlo(pan, runs=1, workers=0, out=tmp_path, seed=1, progress=False)
-    assert sorted(mc.finished_runs(tmp_path)) == [0]  # nothing was mixed in
+    assert _committed(tmp_path) == 1  # nothing was mixed in
     with pytest.raises(ValueError, match="'runs'"):
         mc.montecarlo(s, runs=0, workers=0, out=tmp_path / "x")
     with pytest.raises(ValueError, match="not both"):
         mc.montecarlo(s, runs=1, workers=1, scheduler="tcp://127.0.0.1:1", out=tmp_path / "x")
+    with pytest.raises(ValueError, match="'retention'"):
+        mc.montecarlo(s, runs=1, workers=0, out=tmp_path / "x", retention="some")
 
 
 @needs_sim
 def test_campaign_runs_the_chosen_filter(tmp_path):
-    # The campaign's loop is the scenario's [filter] type (or the filter argument), recorded per run; a
-    # folder made with one filter refuses runs of another (the type is part of the configuration hash).
+    # The campaign's loop is the scenario's [filter] type (or the filter argument), recorded in the
+    # manifest; a store made with one filter refuses runs of another (the type is part of the hash).
     s = _small(5.0)
     base = mc.montecarlo(s, runs=2, workers=0, out=tmp_path / "u", seed=4, progress=False, figures=False)
     inv = mc.montecarlo(
@@ -265,10 +290,10 @@ def test_campaign_runs_the_chosen_filter(tmp_path):
     )
     assert base["filter"] == "ukf" and inv["filter"] == "iekf"
     ru, ri = _runs(tmp_path / "u"), _runs(tmp_path / "i")
-    assert {r["summary"]["filter"] for r in ri.values()} == {"iekf"}
+    assert ri.attrs["manifest"]["filter"] == "iekf"
     # same seeds, same truth start: the measurements agree, the filters' NEES records do not
-    np.testing.assert_array_equal(ru[0]["pos_err"][:1], ri[0]["pos_err"][:1])
-    assert not np.array_equal(ru[0]["nees"], ri[0]["nees"])
+    np.testing.assert_array_equal(ru["pos_err"].values[0, :1], ri["pos_err"].values[0, :1])
+    assert not np.array_equal(ru["nees"].values, ri["nees"].values)
     with pytest.raises(mc.CampaignError, match=r"scenario configuration"):
         mc.montecarlo(s, runs=2, workers=0, out=tmp_path / "u", seed=4, progress=False, filter="ekf")
     with pytest.raises(ValueError, match="'filter'"):
@@ -283,7 +308,7 @@ _CHILD = textwrap.dedent(
     disp = {disp!r}
     s = Scenario.load("bennu").with_overrides(top={{"duration_s": {duration}}}, dispersions=disp)
     if __name__ == "__main__":
-        mc.montecarlo(s, runs={runs}, workers=2, out=sys.argv[1], seed=3, progress=False, batch=1,
+        mc.montecarlo(s, runs={runs}, workers=2, out=sys.argv[1], seed=3, progress=False, batch=1, commit_s=0,
                       figures=False)
     """
 )
@@ -297,12 +322,12 @@ def test_resume_after_the_client_is_killed(tmp_path):
     folder = tmp_path / "camp"
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(
-        p for p in (str(Path(mc.__file__).parents[1]), env.get("PYTHONPATH")) if p
+        p for p in (str(Path(mc.__file__).parents[2]), env.get("PYTHONPATH")) if p
     )
     proc = subprocess.Popen([sys.executable, str(script), str(folder)], env=env, start_new_session=True)
     try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and len(mc.finished_runs(folder)) < 5 and proc.poll() is None:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and _committed(folder) < 5 and proc.poll() is None:
             time.sleep(0.005)
         os.kill(proc.pid, signal.SIGKILL)  # the client dies mid-campaign, without any clean-up
         proc.wait()
@@ -312,16 +337,17 @@ def test_resume_after_the_client_is_killed(tmp_path):
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
-    killed_with = len(mc.finished_runs(folder))
+    killed_with = _committed(folder)
     assert 5 <= killed_with < runs, "the campaign was not interrupted midway"
     s = _small(duration)
     summary = mc.montecarlo(s, runs=runs, workers=2, out=folder, seed=3, progress=False, figures=False)
     assert summary["runs"] == runs and summary["runs_new"] == runs - killed_with
-    files = sorted(p.name for p in (folder / "runs").iterdir())
-    assert files == [f"run_{i:06d}.npz" for i in range(runs)]  # each run exactly once, no partial file left
+    got = _runs(folder)
+    assert got["run"].values.tolist() == list(range(runs))  # each run exactly once
     ref = tmp_path / "ref"
     mc.montecarlo(s, runs=runs, workers=0, out=ref, seed=3, progress=False, figures=False)
-    _assert_same_runs(_runs(ref), _runs(folder))
+    _assert_same_runs(_runs(ref), got)
+    _assert_same_stats(ref, folder)
 
 
 @needs_sim
@@ -349,16 +375,16 @@ def test_a_killed_worker_has_its_runs_retried(tmp_path):
 
             def campaign():
                 res.update(mc.montecarlo(s, runs, scheduler=cluster.scheduler_address, out=out, seed=4,
-                                         progress=False, figures=False, batch=3))  # fmt: skip
+                                         progress=False, figures=False, batch=3, commit_s=0))  # fmt: skip
 
             th = threading.Thread(target=campaign)
             th.start()
-            deadline = time.monotonic() + 60
-            while len(mc.finished_runs(out)) < 4 and time.monotonic() < deadline:
+            deadline = time.monotonic() + 120
+            while _committed(out) < 4 and time.monotonic() < deadline:
                 time.sleep(0.005)
-            n_before = len(mc.finished_runs(out))
+            n_before = _committed(out)
             os.kill(victim, signal.SIGKILL)  # a worker process of the cluster this test started
-            th.join(timeout=120)
+            th.join(timeout=240)
             assert not th.is_alive()
             assert victim not in client.run(os.getpid).values()  # the nanny replaced it
     finally:
@@ -368,6 +394,7 @@ def test_a_killed_worker_has_its_runs_retried(tmp_path):
     ref = tmp_path / "ref"
     mc.montecarlo(s, runs, workers=0, out=ref, seed=4, progress=False, figures=False)
     _assert_same_runs(_runs(ref), _runs(out))
+    _assert_same_stats(ref, out)
 
 
 @needs_sim
@@ -377,7 +404,7 @@ def test_c20_dispersion_of_a_zero_nominal_c20_is_finite():
     # equals the undispersed one.
     s = Scenario.load("bennu").with_overrides(top={"duration_s": 5.0}, gravity={"c20": 0.0})
     d = s.with_overrides(dispersions={"c20_rel": 0.2})
-    a = mc.simulate(s, seed=1, index=0)
-    b = mc.simulate(d, seed=1, index=0)
+    _, a = mc.simulate(s, seed=1, index=0)
+    _, b = mc.simulate(d, seed=1, index=0)
     assert np.all(np.isfinite(b["pos_err"])) and np.all(np.isfinite(b["nees"]))
     np.testing.assert_array_equal(a["pos_err"], b["pos_err"])

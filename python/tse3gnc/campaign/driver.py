@@ -1,7 +1,9 @@
-"""The campaign: validate the arguments, check the folder, run the pending runs, store, summarise."""
+"""The campaign: validate the arguments, open the store, run the pending runs, merge and store each batch
+as it arrives, then summarise from the store."""
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -9,13 +11,22 @@ from typing import Any
 
 import numpy as np
 
+from .. import dispersions
 from ..scenario import Scenario
-from .execution import run_dask
-from .simulate import resolve_nav, run_batch
-from .statistics import campaign_statistics
-from .storage import check_or_create_manifest, finished_runs, manifest, remove_partials, write_json, write_run
+from .execution import run_dask, run_local
+from .moments import Moments
+from .report import open_campaign
+from .simulate import BatchResult, Grid, resolve_nav
+from .statistics import summarize_campaign
+from .storage import Store, manifest, store_url, write_file
 
 __all__ = ["montecarlo"]
+
+
+def _check_int(name: str, x: Any, lowest: int) -> None:
+    if isinstance(x, bool) or not isinstance(x, int | np.integer) or x < lowest:
+        kind = "positive" if lowest > 0 else "non-negative"
+        raise ValueError(f"argument {name!r} must be a {kind} integer, got {x!r}")
 
 
 def montecarlo(
@@ -31,54 +42,61 @@ def montecarlo(
     retries: int = 3,
     figures: bool = True,
     filter: str | None = None,
+    retention: str | None = None,
+    commit_s: float = 10.0,
 ) -> dict[str, Any]:
     """Run (or resume) a Monte Carlo campaign of `runs` dispersed closed-loop runs and return its summary.
 
-    scenario: a Scenario or a name/path for Scenario.load; its [dispersions] table declares the dispersions.
-    workers: size of the LocalCluster (processes, one thread each; default os.cpu_count()); 0 runs in this
-      process without Dask (debugging, references). scheduler: address of an existing Dask scheduler instead.
-    out: the campaign folder (default mc_<scenario>); finished runs already there are skipped.
-    seed: master seed; run i uses SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's.
-    filter: "ukf", "ekf" or "iekf" in place of the scenario's [filter] type (it becomes part of the
-      scenario, so of the campaign's configuration hash).
-    batch: runs per Dask task (default: guided, from 8 down to 1 at the end). retries: Dask retries of a task
-      whose worker died or that raised.
+    scenario: a Scenario or a name/path for Scenario.load; its [dispersions] table declares the dispersions
+      (tse3gnc.dispersions). workers: size of the LocalCluster (processes, one thread each; default
+      os.cpu_count()); 0 runs in this process without Dask. scheduler: address of an existing Dask
+      scheduler instead. out: campaign folder or fsspec URL (default mc_<scenario>); the store is
+      out/campaign.zarr and finished runs already there are skipped. seed: master seed; run i uses
+      SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's. filter: "ukf", "ekf" or
+      "iekf" in place of the scenario's [filter] type. retention: "summary", "decimated" or "full" in place
+      of the scenario's [dispersions] retention (both become part of the configuration hash).
+    batch: runs per task (default: guided, from 32 down to 1 at the end). retries: Dask retries of a task
+      whose worker died or that raised. commit_s: the client buffers finished batches and commits them to
+      the store at most every commit_s seconds (and at the end, or on Ctrl-C): one atomic commit per
+      flush; a client killed without warning loses at most the last commit_s seconds of runs, which a
+      resume reruns with the same results.
 
-    The summary (also written to out/summary.json) has scenario, seed, nav, filter, runs (finished runs),
-    converged_fraction (position within 5 % of its initial error and staying, in a run that completed),
-    completed_fraction, collided_fraction, t_pos_5pct_s (quantiles 0.05, 0.5, 0.95 of the converged
-    runs), mean_nees, mean_nis, nees/nis_band_fraction (share of samples whose across-run mean lies in
-    its 95 % chi-square band), RMS errors, control effort, wall_s (this invocation; startup_s, runs_s and
-    statistics_s its parts), runs_new, runs_per_s (over runs_s), workers and failed (run: error).
+    The summary (also out/summary.json) has the statistics of all finished runs (statistics.summarize_
+    campaign) and, for this invocation: wall_s (startup_s, runs_s, statistics_s its parts), runs_new,
+    runs_per_s (over runs_s), workers, merge_s and store_s (client time merging and writing batches) and
+    failed (run: error).
     """
     t0 = time.perf_counter()
     if isinstance(scenario, str | Path):
         scenario = Scenario.load(scenario)
-    if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 1:
-        raise ValueError(f"argument 'runs' must be a positive integer, got {runs!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise ValueError(f"argument 'seed' must be a non-negative integer, got {seed!r}")
+    _check_int("runs", runs, 1)
+    _check_int("seed", seed, 0)
     if workers is not None and scheduler is not None:
         raise ValueError("give either 'workers' (a local cluster) or 'scheduler' (an existing one), not both")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 0):
-        raise ValueError(f"argument 'workers' must be a non-negative integer, got {workers!r}")
-    if batch is not None and (not isinstance(batch, int) or batch < 1):
-        raise ValueError(f"argument 'batch' must be a positive integer, got {batch!r}")
+    if workers is not None:
+        _check_int("workers", workers, 0)
+    if batch is not None:
+        _check_int("batch", batch, 1)
     if filter is not None:
         from ..run import FILTERS
 
         if filter not in FILTERS:
             raise ValueError(f"argument 'filter' must be one of {', '.join(FILTERS)}, got {filter!r}")
         scenario = scenario.with_overrides(filter={"type": filter})
+    if retention is not None:
+        Grid.of(scenario, retention)  # the argument's check
+        scenario = scenario.with_overrides(dispersions={"retention": retention})
     nav = resolve_nav(scenario, nav)
-    folder = Path(out) if out is not None else Path(f"mc_{scenario.name}")
-    check_or_create_manifest(folder, manifest(scenario, int(seed), nav))
-    remove_partials(folder)
-    done = finished_runs(folder)
+    grid = Grid.of(scenario)
+    paths = dispersions.check(scenario)
+    root = str(out) if out is not None else f"mc_{scenario.name}"
+    want = dict(manifest(scenario, int(seed), nav), filter=scenario.config["filter"]["type"])
+    store = Store.open_for(store_url(root), want, grid)
+    done = set(store.done_runs().tolist())
     pending = [i for i in range(runs) if i not in done]
+    merged: Moments = store.moments(grid)  # type: ignore[assignment]
     failed: dict[int, str] = {}
-    n_workers = 0
-    clock = {"ready": time.perf_counter(), "last": time.perf_counter()}
+    acc = {"merge_s": 0.0, "store_s": 0.0, "ready": time.perf_counter(), "last": time.perf_counter()}
 
     from tqdm import tqdm
 
@@ -92,51 +110,70 @@ def montecarlo(
         dynamic_ncols=True,
     )
 
-    def store(results: list[tuple[int, Any]]) -> None:
-        for i, res in results:
-            if isinstance(res, str):
-                failed[i] = res
-            else:
-                write_run(folder, i, res)
-            bar.update(1)
-        clock["last"] = time.perf_counter()
+    buffer: list[BatchResult] = []
+    acc["flushed"] = time.perf_counter()
 
+    def flush() -> None:
+        if buffer:
+            acc["store_s"] += store.append(BatchResult.concat(buffer), merged, grid, capacity=runs)
+            buffer.clear()
+        acc["flushed"] = time.perf_counter()
+
+    def on_result(res: BatchResult) -> None:
+        failed.update(res.failed)
+        if res.rows:
+            t = time.perf_counter()
+            merged.merge(Moments.from_arrays(res.moments or {}))
+            acc["merge_s"] += time.perf_counter() - t
+            buffer.append(res)
+            if time.perf_counter() - acc["flushed"] >= commit_s:
+                flush()
+        bar.update(len(res.rows) + len(res.failed))
+        acc["last"] = time.perf_counter()
+
+    job = (scenario, int(seed), nav, grid, paths)
+    n_workers = 0
     try:
         if pending and workers == 0:
-            n_workers = 1
-            for i in pending:
-                store(run_batch(scenario, int(seed), [i], nav))
+            n_workers = run_local(job, pending, batch, on_result)
         elif pending:
-            n_workers = run_dask(
-                scenario, int(seed), nav, pending, workers, scheduler, batch, retries, store, clock
-            )
+            n_workers = run_dask(job, pending, workers, scheduler, batch, retries, on_result, acc)
+        flush()
     except KeyboardInterrupt:
+        flush()
         bar.close()
         print(
-            f"\ninterrupted: {len(finished_runs(folder))} runs are on disk in {folder}; "
-            "rerun the same command to resume",
+            f"\ninterrupted: {store.committed} runs are in {store.url}; rerun the same command to resume",
             file=sys.stderr,
         )
         raise
     finally:
         bar.close()
     t_stats = time.perf_counter()
-    summary, _ = campaign_statistics(folder, runs=runs, figures=figures)
-    wall = time.perf_counter() - t0
+    store.finish()
+    runs_ds, stats = open_campaign(root)
+    summary = summarize_campaign(runs_ds, stats, merged, store.manifest)
+    if figures:
+        from .figures import figures as make_figures
+
+        for name, png in make_figures(summary, runs_ds, stats).items():
+            write_file(root, name, png)
     new = len(pending) - len(failed)
-    runs_s = clock["last"] - clock["ready"]
+    runs_s = acc["last"] - acc["ready"]
     summary.update(
         runs_requested=int(runs),
         runs_new=new,
         workers=n_workers,
-        wall_s=wall,
-        startup_s=clock["ready"] - t0,
+        wall_s=time.perf_counter() - t0,
+        startup_s=acc["ready"] - t0,
         runs_s=runs_s,
         statistics_s=time.perf_counter() - t_stats,
+        merge_s=acc["merge_s"],
+        store_s=acc["store_s"],
         runs_per_s=new / runs_s if new and runs_s > 0 else None,
         failed={str(k): v for k, v in sorted(failed.items())},
     )
-    write_json(folder / "summary.json", summary)
+    write_file(root, "summary.json", (json.dumps(summary, indent=2) + "\n").encode())
     if failed:
         first = min(failed)
         print(

@@ -1,4 +1,5 @@
-"""Dask execution of a campaign: batches of runs as tasks on a LocalCluster or an existing scheduler."""
+"""Execution of a campaign: batches of runs as tasks, in this process or on Dask (a LocalCluster or an
+existing scheduler); each finished batch is handed to the caller's ``on_result`` as it completes."""
 
 from __future__ import annotations
 
@@ -8,13 +9,16 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from .. import dispersions
 from ..scenario import Scenario
-from .simulate import run_batch
+from .simulate import BatchResult, Grid, run_batch
 from .storage import config_hash
 
-__all__ = ["batches", "run_dask"]
+__all__ = ["MAX_BATCH", "batches", "run_local", "run_dask"]
 
-MAX_BATCH = 8  # runs per Dask task: amortises task overhead while keeping the tail (and a lost batch) short
+#: Runs per task at most: amortises the task overhead and the Moments sent back per task (about 3 MB for a
+#: 3,000-sample grid), while keeping the tail, and the work a lost worker takes with it, short.
+MAX_BATCH = 32
 
 
 def batches(pending: list[int], workers: int, batch: int | None) -> list[list[int]]:
@@ -31,23 +35,36 @@ def batches(pending: list[int], workers: int, batch: int | None) -> list[list[in
     return out
 
 
+Job = tuple[Scenario, int, str, Grid, list[dispersions.Entry]]  # scenario, seed, nav, grid, path entries
+
+
+def run_local(
+    job: Job, pending: list[int], batch: int | None, on_result: Callable[[BatchResult], None]
+) -> int:
+    """Run the pending runs in this process (workers = 0: debugging, references); returns 1."""
+    scenario, seed, nav, grid, paths = job
+    for b in batches(pending, 1, batch or 1):
+        on_result(run_batch(scenario, seed, b, nav, grid, paths))
+    return 1
+
+
 def run_dask(
-    scenario: Scenario,
-    seed: int,
-    nav: str,
+    job: Job,
     pending: list[int],
     workers: int | None,
     scheduler: str | None,
     batch: int | None,
     retries: int,
-    store: Callable[[list[tuple[int, Any]]], None],
+    on_result: Callable[[BatchResult], None],
     clock: dict[str, float],
 ) -> int:
-    """Submit the pending runs to a Dask cluster, store each batch when done; return the worker count."""
+    """Submit the pending runs to a Dask cluster, hand each batch over when done; return the worker count
+    (threads of the scheduler's workers, or the LocalCluster's processes)."""
     import logging
 
     from distributed import Client, LocalCluster, as_completed
 
+    scenario, seed, nav, grid, paths = job
     cluster = None
     if scheduler is not None:
         client = Client(scheduler)
@@ -68,20 +85,27 @@ def run_dask(
     futures = []
     try:
         client.wait_for_workers(1)
+        if scheduler is not None:
+            n_workers = max(1, sum(client.nthreads().values()))
         clock["ready"] = time.perf_counter()  # the cluster is up: from here on the runs' clock
-        scen = client.scatter(scenario, broadcast=True)
+        # The scenario travels inside each task (a few kB), not scattered: a scattered copy lives only on the
+        # workers it was sent to, and tasks that depend on it are lost with them (seen as "already
+        # forgotten" cancellations when a worker was killed).
         tag = config_hash(scenario)[:12]
         batch_of: dict[str, list[int]] = {}
         for b in batches(pending, n_workers, batch):
             key = f"tse3gnc-mc-{tag}-{seed}-{nav}-{b[0]}-{b[-1]}-{os.getpid()}"
             batch_of[key] = b
-            futures.append(client.submit(run_batch, scen, seed, b, nav, retries=retries, pure=False, key=key))
+            fut = client.submit(
+                run_batch, scenario, seed, b, nav, grid, paths, retries=retries, pure=False, key=key
+            )
+            futures.append(fut)
         for fut in as_completed(futures):
             try:
-                res = fut.result()
+                res: Any = fut.result()
             except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after the retries: report its runs
-                res = [(i, f"{type(exc).__name__}: {exc}") for i in batch_of[fut.key]]
-            store(res)
+                res = BatchResult(failed={i: f"{type(exc).__name__}: {exc}" for i in batch_of[fut.key]})
+            on_result(res)
             fut.release()
     finally:
         for f in futures:

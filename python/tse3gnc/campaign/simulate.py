@@ -1,10 +1,17 @@
-"""One dispersed closed-loop run of a campaign, reduced to the arrays the campaign keeps; Dask's task."""
+"""One dispersed closed-loop run of a campaign, and a batch of runs reduced on the worker (Dask's task).
+
+A run gives three things: its scalar row (the summary of tse3gnc.results.summarize flattened to numbers,
+the timings and the dispersed values), its series on the campaign's time grid, and, through a batch, its
+share of the mergeable statistics (moments.Moments). What a batch sends back to the client is the scalar
+rows, the series the retention policy keeps, and one Moments for all its runs.
+"""
 
 from __future__ import annotations
 
-import json
+import math
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -13,9 +20,57 @@ from .. import dispersions
 from ..results import rotation_angle, summarize
 from ..run import FILTERS, postprocess, sim_config
 from ..scenario import Scenario
+from .moments import Moments
 from .seeds import run_seed
 
-__all__ = ["resolve_nav", "simulate", "run_batch"]
+__all__ = ["SERIES", "VECTORS", "SCALARS", "Grid", "resolve_nav", "simulate", "run_batch", "BatchResult"]
+
+#: Per-time-step series of a run: (K,) each, and (K, 12) for the estimation error and the filter sigma.
+SERIES = ("pos_err", "att_err", "est_pos_err", "est_att_err", "nees", "nis", "force", "torque")
+VECTORS = ("err", "sigma")
+#: Scalar summary keys kept per run (None becomes NaN), est_rms flattened to est_rms_<component>.
+SCALARS = (
+    "pos_err0_m", "t_pos_5pct_s", "t_pos_1pct_s", "t_att_5deg_s", "t_att_1deg_s", "pos_err_late_rms_m",
+    "att_err_late_rms_deg", "frac_inside_3sigma", "mean_nis", "mean_nees", "peak_force_N", "peak_torque_Nm",
+    "delta_v_mps", "t_collision_s", "min_surface_level", "updates_gated", "meas_dropped", "meas_repeated",
+    "stale_rejected", "gate_recoveries",
+)  # fmt: skip
+EST_RMS = ("theta_deg", "r_m", "omega_dps", "v_mps")
+RETENTION = ("summary", "decimated", "full")
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The campaign's time grid (from the nominal scenario) and what the store keeps of it."""
+
+    K: int
+    dt: float
+    retention: str
+    decimate: int = 10
+
+    @classmethod
+    def of(cls, scenario: Scenario, retention: str | None = None, decimate: int = 10) -> Grid:
+        cfg = scenario.config
+        k = int(round(cfg["duration_s"] / cfg["filter_dt_s"])) + 1
+        ret = retention or str(cfg["dispersions"].get("retention", "decimated"))
+        if ret not in RETENTION:
+            raise ValueError(f"argument 'retention' must be one of {', '.join(RETENTION)}, got {ret!r}")
+        return cls(K=k, dt=float(cfg["filter_dt_s"]), retention=ret, decimate=int(decimate))
+
+    @property
+    def time(self) -> np.ndarray:
+        return np.arange(self.K) * self.dt
+
+    @property
+    def kept(self) -> slice | None:
+        """The samples the store keeps per run (None: none)."""
+        return {"summary": None, "decimated": slice(None, None, self.decimate), "full": slice(None)}[
+            self.retention
+        ]
+
+    def moments(self) -> Moments:
+        fields = {k: (self.K,) for k in SERIES} | {k: (self.K, 12) for k in VECTORS}
+        return Moments(fields, extrema=SERIES)
 
 
 def _closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -24,12 +79,7 @@ def _closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
 
     loop = getattr(_core.sim, FILTERS[cfg["filter"]])(cfg)  # the scenario's [filter] type
     loop.advance(loop.steps_total)
-    raw = loop.results()
-    data = postprocess(raw, cfg)
-    term = raw.get("termination", getattr(loop, "termination", None))
-    if term is not None:
-        data["termination"] = np.asarray(str(getattr(term, "name", term)))
-    return data
+    return postprocess(loop.results(), cfg)
 
 
 def resolve_nav(scenario: Scenario, nav: str | None) -> str:
@@ -39,55 +89,120 @@ def resolve_nav(scenario: Scenario, nav: str | None) -> str:
     return nav or str(scenario.config["filter"]["nav"])
 
 
-def simulate(scenario: Scenario, seed: int, index: int, nav: str | None = None) -> dict[str, np.ndarray]:
-    """Run `index` of the campaign with master seed `seed`: its dispersed closed loop, reduced to the arrays
-    a campaign keeps. Deterministic in (scenario, seed, index, nav)."""
+def _num(x: Any) -> float:
+    return math.nan if x is None else float(x)
+
+
+def simulate(
+    scenario: Scenario,
+    seed: int,
+    index: int,
+    nav: str | None = None,
+    paths: list[dispersions.Entry] | None = None,
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+    """Run `index` of the campaign with master seed `seed`: (scalar row, series). Deterministic in
+    (scenario, seed, index, nav). paths: the scenario's path dispersions (default: parsed from it; a
+    campaign passes the list dispersions.check gave once)."""
     t0 = time.perf_counter()
+    if paths is None:
+        paths = dispersions.entries(scenario)
     nav = resolve_nav(scenario, nav)
     sim_seed, rng = run_seed(seed, index)
-    cfg = sim_config(scenario, seed=sim_seed, nav=nav)
-    d = dispersions.draw(scenario.config.get("dispersions"), rng)
-    cfg = dispersions.apply(cfg, d, rng)
+    d = dispersions.draw(scenario.config.get("dispersions"), rng, paths)
+    dispersed = dispersions.apply_paths(scenario, d["paths"])
+    cfg = dispersions.apply(sim_config(dispersed, seed=sim_seed, nav=nav), d)
+    t1 = time.perf_counter()
     data = _closed_loop(cfg)
-    summary = summarize(data, scenario.name, sim_seed, nav)
-    summary["run"] = int(index)
-    summary["filter"] = cfg["filter"]
-    if "termination" in data:
-        summary["termination"] = str(data["termination"])
+    t2 = time.perf_counter()
+    s = summarize(data, scenario.name, sim_seed, nav)
     err = np.asarray(data["err"], dtype=float)
     u = np.asarray(data["u"], dtype=float)
-    att = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", data["ref_R"], data["true_R"])))
-    out = {
-        "index": np.asarray(index, dtype=np.int64),
-        "sim_seed": np.asarray(sim_seed, dtype=np.int64),
-        "t": np.asarray(data["t"], dtype=float),
-        "nees": np.asarray(data["nees"], dtype=float),
-        "nis": np.asarray(data["nis"], dtype=float),
+    series = {
         "pos_err": np.linalg.norm(data["true_r"] - data["ref_r"], axis=1),
-        "att_err": att,
+        "att_err": np.degrees(rotation_angle(np.einsum("kji,kjl->kil", data["ref_R"], data["true_R"]))),
         "est_pos_err": np.linalg.norm(data["est_r"] - data["true_r"], axis=1),
         "est_att_err": np.degrees(np.linalg.norm(err[:, 0:3], axis=1)),
-        "err": err.astype(np.float32),
-        "sigma": np.asarray(data["sigma"], dtype=np.float32),
+        "nees": np.asarray(data["nees"], dtype=float),
+        "nis": np.asarray(data["nis"], dtype=float),
         "force": np.linalg.norm(u[:, 3:6], axis=1),
         "torque": np.linalg.norm(u[:, 0:3], axis=1),
-        "nis_dof": np.asarray(len(np.atleast_1d(cfg["R_sigma"])), dtype=np.int64),
+        "err": err,
+        "sigma": np.asarray(data["sigma"], dtype=float),
     }
-    for k in ("dtheta", "dr", "domega", "dv", "inertia", "mass", "mu", "c20", "c22"):
-        out[f"disp_{k}"] = np.asarray(d[k], dtype=float)
-    summary["worker_s"] = time.perf_counter() - t0  # the whole run in the worker (wall_s: the C++ loop only)
-    out["summary"] = np.asarray(json.dumps(summary))
-    return out
+    row: dict[str, Any] = {"run": int(index), "sim_seed": int(sim_seed)}
+    row.update({k: _num(s.get(k)) for k in SCALARS})
+    row.update({f"est_rms_{k}": float(s["est_rms"][k]) for k in EST_RMS})
+    row["completed"] = str(s["termination"]) == "completed"
+    row["collided"] = bool(s["collided"])
+    row["nis_dof"] = len(np.atleast_1d(cfg["R_sigma"]))
+    row["samples"] = len(data["t"])
+    for name, var in dispersions.FIXED.values():
+        row[var] = np.asarray(d[name], dtype=float)
+    for e in paths:
+        v = d["paths"][e.path]
+        numeric = e.kind != "choice" or all(isinstance(c, int | float) for c in e.params)
+        row[e.variable if numeric else f"{e.variable}_choice"] = (
+            np.asarray(v, dtype=float) if numeric else e.params.index(v)
+        )
+    row["loop_s"] = float(data["wall_s"])  # the C++ loop alone
+    row["setup_s"] = t1 - t0  # seeding, dispersion draw, configuration
+    row["post_s"] = time.perf_counter() - t2  # Python: post-processing, summary, series
+    row["worker_s"] = time.perf_counter() - t0
+    return row, series
+
+
+@dataclass
+class BatchResult:
+    """What a task sends back: rows (one per finished run), kept series, their Moments, failed runs."""
+
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    series: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    moments: dict[str, np.ndarray] | None = None
+    failed: dict[int, str] = field(default_factory=dict)
+
+    @classmethod
+    def concat(cls, parts: list[BatchResult]) -> BatchResult:
+        """The batches as one (their Moments are not combined: the caller merges those)."""
+        out = cls(series={k: [] for k in parts[0].series})
+        for p in parts:
+            out.rows += p.rows
+            out.failed.update(p.failed)
+            for k, v in p.series.items():
+                out.series[k] += v
+        return out
 
 
 def run_batch(
-    scenario: Scenario, seed: int, indices: Sequence[int], nav: str | None
-) -> list[tuple[int, Any]]:
-    """A Dask task: several runs; a run that raises comes back as its error text (retrying cannot fix it)."""
-    out: list[tuple[int, Any]] = []
+    scenario: Scenario,
+    seed: int,
+    indices: Sequence[int],
+    nav: str | None,
+    grid: Grid,
+    paths: list[dispersions.Entry] | None = None,
+) -> BatchResult:
+    """A Dask task: several runs reduced on the worker; a run that raises comes back as its error text
+    (retrying cannot fix it)."""
+    out = BatchResult(series={k: [] for k in (*SERIES, *VECTORS)})
+    mom = grid.moments()
+    kept = grid.kept
     for i in indices:
         try:
-            out.append((int(i), simulate(scenario, seed, int(i), nav)))
+            row, series = simulate(scenario, seed, int(i), nav, paths)
         except Exception as exc:  # noqa: BLE001 - reported per run, the others go on
-            out.append((int(i), f"{type(exc).__name__}: {exc}"))
+            out.failed[int(i)] = f"{type(exc).__name__}: {exc}"
+            continue
+        t0 = time.perf_counter()
+        if len(series["nees"]) > grid.K:
+            raise ValueError(f"run {i}: {len(series['nees'])} samples, more than the grid's {grid.K}")
+        for k, v in series.items():
+            mom.add(k, v)
+            if kept is not None:
+                full = np.full((grid.K, *v.shape[1:]), np.nan, dtype=np.float32)
+                full[: len(v)] = v
+                out.series[k].append(full[kept])
+        dt = time.perf_counter() - t0
+        row["post_s"] += dt
+        row["worker_s"] += dt
+        out.rows.append(row)
+    out.moments = mom.to_arrays()
     return out

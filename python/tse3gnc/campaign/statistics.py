@@ -1,22 +1,28 @@
-"""Statistics across the runs of a campaign: chi-square consistency bands, envelopes, the summary."""
+"""Statistics of a campaign from its merged Moments (per time step) and its per-run scalars (exact quantiles).
+
+``time_dataset`` turns the Moments into an xarray Dataset along ``time`` (the variables are listed in the
+package docstring); ``summarize_campaign`` gives the summary dict (summary.json) from that Dataset and the
+per-run Dataset along ``run``.
+"""
 
 from __future__ import annotations
 
-import json
 import math
 import warnings
-from collections.abc import Iterable, Sequence
-from pathlib import Path
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from ..filter import chi2_interval
 from ..results import STATS_AFTER_S
-from .figures import figures as _figures
-from .storage import MANIFEST, CampaignError, finished_runs, load_run
+from .moments import Moments
+from .simulate import EST_RMS, SERIES
 
-__all__ = ["consistency", "campaign_statistics"]
+__all__ = ["consistency", "consistency_from_sums", "time_dataset", "summarize_campaign", "quantiles"]
+
+#: The two-sided band of the runs' spread drawn around the mean (normal: 95 %).
+BAND_Z = 1.959963984540054
 
 
 def consistency(
@@ -33,9 +39,7 @@ def consistency(
     if v.ndim != 2:
         raise ValueError(f"argument 'values' must be a (runs, K) array, got shape {v.shape}")
     finite = np.isfinite(v)
-    count = finite.sum(axis=0)
-    total = np.where(finite, v, 0.0).sum(axis=0)
-    return consistency_from_sums(total, count, dof, level, mask)
+    return consistency_from_sums(np.where(finite, v, 0.0).sum(axis=0), finite.sum(axis=0), dof, level, mask)
 
 
 def consistency_from_sums(
@@ -57,143 +61,118 @@ def consistency_from_sums(
     return {"mean": mean, "count": count, "lo": lo, "hi": hi, "inside": inside, "fraction": fraction}
 
 
-def _quantiles(x: Iterable[float | None], qs: Sequence[float] = (0.05, 0.5, 0.95)) -> dict[str, float] | None:
-    v = np.asarray([float(y) for y in x if y is not None and math.isfinite(float(y))])
-    if v.size == 0:
+def time_dataset(m: Moments, time: np.ndarray, nees_dof: int, nis_dof: int, level: float = 0.95) -> Any:
+    """The merged statistics along time as an xarray Dataset (variables: see the package docstring)."""
+    import xarray as xr
+
+    v: dict[str, Any] = {}
+    for s in SERIES:
+        mean, std = m.mean(s), m.std(s)
+        lo, hi = m.minimum(s), m.maximum(s)
+        v[f"{s}_count"] = ("time", m.count(s))
+        v[f"{s}_mean"] = ("time", mean)
+        v[f"{s}_std"] = ("time", std)
+        v[f"{s}_rms"] = ("time", m.rms(s))
+        v[f"{s}_min"] = ("time", lo)
+        v[f"{s}_max"] = ("time", hi)
+        with np.errstate(invalid="ignore"):
+            v[f"{s}_lo"] = ("time", np.clip(mean - BAND_Z * std, lo, hi))
+            v[f"{s}_hi"] = ("time", np.clip(mean + BAND_Z * std, lo, hi))
+    for name, dof in (("nees", nees_dof), ("nis", nis_dof)):
+        c = consistency_from_sums(m.total(name), m.count(name), dof, level)
+        v[f"{name}_band_lo"] = ("time", c["lo"])
+        v[f"{name}_band_hi"] = ("time", c["hi"])
+        v[f"{name}_inside"] = ("time", c["inside"])
+    v["rms_err"] = (("time", "component"), m.rms("err"))
+    v["mean_sigma"] = (("time", "component"), m.rms("sigma"))
+    comps = [f"{g}_{a}" for g in ("theta", "rho", "omega", "v") for a in "xyz"]
+    ds = xr.Dataset(v, coords={"time": np.asarray(time, dtype=float), "component": comps})
+    ds.attrs.update(nees_dof=int(nees_dof), nis_dof=int(nis_dof), band_level=float(level), band_z=BAND_Z)
+    return ds
+
+
+def quantiles(x: Any, qs: Sequence[float] = (0.05, 0.5, 0.95)) -> dict[str, float] | None:
+    """Exact quantiles (np.nanquantile, linear) of per-run values; None if none is finite."""
+    v = np.asarray(x, dtype=float)
+    if not np.isfinite(v).any():
         return None
-    return {f"{q:g}": float(np.quantile(v, q)) for q in qs}
-
-
-def _none_if_nan(x: float) -> float | None:
-    return None if x is None or not math.isfinite(x) else float(x)
-
-
-def _nanquantile_cols(x: np.ndarray, qs: Sequence[float]) -> np.ndarray:
-    """np.nanquantile over the runs (axis 0); NaN where no run has a value (no warning)."""
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns: NaN is the answer
-        return np.nanquantile(np.asarray(x, dtype=float), qs, axis=0)
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return {f"{q:g}": float(np.nanquantile(v, q)) for q in qs}
 
 
-def campaign_statistics(
-    out: str | Path, runs: int | None = None, figures: bool = True, level: float = 0.95
-) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
-    """Statistics across the finished runs of a campaign folder (index < runs if given).
+def _num(x: Any) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else None
 
-    Returns (summary, series): the summary.json dict (without wall_s) and the across-run time series
-    (t, NEES and NIS mean/band, error envelopes, RMS estimation error and mean filter sigma per component).
-    """
-    folder = Path(out)
-    manifest = json.loads((folder / MANIFEST).read_text())
-    files = sorted((i, p) for i, p in finished_runs(folder).items() if runs is None or i < runs)
-    if not files:
-        raise CampaignError(f"{folder}: no finished runs")
-    # Runs that stopped early (e.g. the truth hit the body) are shorter: pad them with NaN to the longest.
-    lengths = []
-    for _, p in files:
-        with np.load(p, allow_pickle=False) as f:
-            lengths.append(len(f["t"]))
-    longest = int(np.argmax(lengths))
-    first = load_run(files[longest][1])
-    K = len(first["t"])
-    n = len(files)
-    t = first["t"]
-    keys = ("nees", "nis", "pos_err", "att_err", "est_pos_err", "est_att_err", "force", "torque")
-    series = {
-        k: np.full((n, K), np.nan, dtype=np.float64 if k in ("nees", "nis") else np.float32) for k in keys
-    }
-    err2 = np.zeros((K, 12))
-    var = np.zeros((K, 12))
-    cnt = np.zeros((K, 1))
-    summaries = []
-    nis_dof = int(first["nis_dof"])
-    dof = int(first["err"].shape[1])
-    for j, (_, p) in enumerate(files):
-        r = first if j == longest else load_run(p)
-        k = min(K, len(r["t"]))
-        for key in keys:
-            series[key][j, :k] = r[key][:k]
-        e = r["err"][:k].astype(float)
-        s = r["sigma"][:k].astype(float)
-        err2[:k] += e * e
-        var[:k] += s * s
-        cnt[:k] += 1.0
-        summaries.append(r["summary"])
-    nav = manifest["nav"]
-    # With nav = truth the filter still runs on the same measurements: its consistency is still measured.
-    use_filter = bool(np.isfinite(series["nees"]).any())
+
+def _mean_of(runs: Any, key: str) -> float | None:
+    if key not in runs:
+        return None
+    v = np.asarray(runs[key].values, dtype=float)
+    return _num(np.nanmean(v)) if np.isfinite(v).any() else None
+
+
+def summarize_campaign(runs: Any, st: Any, m: Moments, manifest: dict[str, Any]) -> dict[str, Any]:
+    """The campaign summary (summary.json) from the per-run Dataset, the time Dataset and the Moments."""
+    n = int(runs.sizes["run"])
+    t = st["time"].values
     after = t >= min(STATS_AFTER_S, 0.5 * t[-1])
-    nees = consistency(series["nees"], dof, level) if use_filter else None
-    nis = consistency(series["nis"], nis_dof, level) if use_filter else None
-    # A run converged if its position error came within 5 % of the initial one and stayed there to the end
-    # of a completed run (one stopped early, e.g. by a collision, did not).
-    completed = [s.get("termination", "completed") == "completed" for s in summaries]
-    conv = [s["t_pos_5pct_s"] if ok else None for s, ok in zip(summaries, completed, strict=True)]
-    n_conv = sum(c is not None for c in conv)
+    completed = np.asarray(runs["completed"].values, dtype=bool)
+    conv = np.where(completed, runs["t_pos_5pct_s"].values, np.nan)
 
-    def mean_of(key: str) -> float | None:
-        v = [s[key] for s in summaries if s.get(key) is not None]
-        return float(np.mean(v)) if v else None
+    def band_fraction(name: str, mask: np.ndarray | None = None) -> float | None:
+        has = st[f"{name}_count"].values > 0
+        use = has if mask is None else has & mask
+        return float(st[f"{name}_inside"].values[use].mean()) if use.any() else None
 
-    summary: dict[str, Any] = {
+    def mean_over(name: str, mask: np.ndarray) -> float | None:
+        c = m.count(name)[mask].sum()
+        return _num(m.total(name)[mask].sum() / c) if c else None
+
+    nees_dof, nis_dof = int(st.attrs["nees_dof"]), int(st.attrs["nis_dof"])
+    use_filter = bool((st["nees_count"].values > 0).any())
+    return {
         "scenario": manifest["scenario"],
         "seed": manifest["seed"],
-        "nav": nav,
-        # the runs' filter (one per campaign: it is part of the configuration hash)
-        "filter": str(summaries[0].get("filter", "ukf")) if summaries else None,
+        "nav": manifest["nav"],
+        "filter": manifest.get("filter"),
+        "retention": manifest.get("retention"),
         "runs": n,
         "config_hash": manifest["config_hash"],
-        "converged_fraction": n_conv / n,
-        "completed_fraction": sum(completed) / n,
-        "collided_fraction": sum(bool(s.get("collided", False)) for s in summaries) / n,
-        "t_pos_5pct_s": _quantiles(conv),
-        "t_pos_1pct_s": _quantiles(s["t_pos_1pct_s"] for s in summaries),
-        "t_att_5deg_s": _quantiles(s["t_att_5deg_s"] for s in summaries),
-        "converged_fraction_att_5deg": sum(s["t_att_5deg_s"] is not None for s in summaries) / n,
-        "mean_nees": None,
-        "mean_nis": None,
-        "nees_dof": dof,
+        "converged_fraction": int(np.isfinite(conv).sum()) / n,
+        "completed_fraction": float(completed.mean()),
+        "collided_fraction": float(np.asarray(runs["collided"].values, dtype=bool).mean()),
+        "t_pos_5pct_s": quantiles(conv),
+        "t_pos_1pct_s": quantiles(runs["t_pos_1pct_s"].values),
+        "t_att_5deg_s": quantiles(runs["t_att_5deg_s"].values),
+        "converged_fraction_att_5deg": int(np.isfinite(runs["t_att_5deg_s"].values).sum()) / n,
+        "mean_nees": mean_over("nees", after) if use_filter else None,
+        "mean_nis": mean_over("nis", np.ones_like(after)) if use_filter else None,
+        "nees_dof": nees_dof,
         "nis_dof": nis_dof,
-        "band_level": level,
-        "nees_band_fraction": None,
-        "nees_band_fraction_after_s": None,
-        "nis_band_fraction": None,
-        "nis_band_fraction_after_s": None,
+        "band_level": float(st.attrs["band_level"]),
+        "nees_band_fraction": band_fraction("nees") if use_filter else None,
+        "nees_band_fraction_after_s": band_fraction("nees", after) if use_filter else None,
+        "nis_band_fraction": band_fraction("nis") if use_filter else None,
+        "nis_band_fraction_after_s": band_fraction("nis", after) if use_filter else None,
         "stats_after_s": float(min(STATS_AFTER_S, 0.5 * t[-1])),
-        "nees_band_final": None,
-        "pos_err_late_rms_m": _quantiles(s["pos_err_late_rms_m"] for s in summaries),
-        "att_err_late_rms_deg": _quantiles(s["att_err_late_rms_deg"] for s in summaries),
+        "nees_band_final": [float(st["nees_band_lo"].values[-1]), float(st["nees_band_hi"].values[-1])]
+        if use_filter
+        else None,
+        "pos_err_late_rms_m": quantiles(runs["pos_err_late_rms_m"].values),
+        "att_err_late_rms_deg": quantiles(runs["att_err_late_rms_deg"].values),
         "est_rms": {
-            k: float(np.sqrt(np.mean([s["est_rms"][k] ** 2 for s in summaries])))
-            for k in summaries[0]["est_rms"]
+            k: float(np.sqrt(np.nanmean(np.asarray(runs[f"est_rms_{k}"].values, dtype=float) ** 2)))
+            for k in EST_RMS
         },
-        "frac_inside_3sigma": mean_of("frac_inside_3sigma"),
-        "delta_v_mps": _quantiles(s["delta_v_mps"] for s in summaries),
-        "peak_force_N": _quantiles(s["peak_force_N"] for s in summaries),
-        "peak_torque_Nm": _quantiles(s["peak_torque_Nm"] for s in summaries),
-        "run_wall_s_mean": mean_of("wall_s"),
-        "run_worker_s_mean": mean_of("worker_s"),
+        "frac_inside_3sigma": _mean_of(runs, "frac_inside_3sigma"),
+        "delta_v_mps": quantiles(runs["delta_v_mps"].values),
+        "peak_force_N": quantiles(runs["peak_force_N"].values),
+        "peak_torque_Nm": quantiles(runs["peak_torque_Nm"].values),
+        "run_wall_s_mean": _mean_of(runs, "loop_s"),
+        "run_worker_s_mean": _mean_of(runs, "worker_s"),
+        "run_setup_s_mean": _mean_of(runs, "setup_s"),
+        "run_post_s_mean": _mean_of(runs, "post_s"),
+        "run_store_s_mean": _mean_of(runs, "store_s"),
     }
-    if use_filter and nees is not None and nis is not None:
-        with np.errstate(invalid="ignore"):
-            summary["mean_nees"] = _none_if_nan(float(np.nanmean(series["nees"][:, after])))
-            summary["mean_nis"] = _none_if_nan(float(np.nanmean(series["nis"])))
-        summary["nees_band_fraction"] = nees["fraction"]
-        summary["nees_band_fraction_after_s"] = consistency(series["nees"], dof, level, mask=after)[
-            "fraction"
-        ]
-        summary["nis_band_fraction"] = nis["fraction"]
-        summary["nis_band_fraction_after_s"] = consistency(series["nis"], nis_dof, level, mask=after)[
-            "fraction"
-        ]
-        summary["nees_band_final"] = [float(nees["lo"][-1]), float(nees["hi"][-1])]
-    stats: dict[str, np.ndarray] = {"t": t, "rms_err": np.sqrt(err2 / cnt), "mean_sigma": np.sqrt(var / cnt)}
-    for key in ("pos_err", "att_err", "est_pos_err", "est_att_err"):
-        stats[key] = _nanquantile_cols(series[key], (0.05, 0.5, 0.95))
-    for name, c in (("nees", nees), ("nis", nis)):
-        if c is not None:
-            for part in ("mean", "count", "lo", "hi"):
-                stats[f"{name}_{part}"] = c[part]
-    if figures:
-        _figures(folder, summary, stats, conv)
-    return summary, stats
