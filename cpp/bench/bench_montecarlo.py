@@ -1,27 +1,35 @@
-"""Monte Carlo throughput: runs per second of the dispersed Bennu scenario (full duration) with 1 and 2 Dask
-workers, the parallel efficiency, and optionally a whole 1000-run campaign as a user runs it.
+"""Monte Carlo campaigns: throughput with 1 and 2 Dask workers and where the time goes, and scaling with the
+number of runs (wall time, client and worker peak memory, store size, report time).
 
-    TSE3GNC_CORE_DIR=build/<you>/python/tse3gnc PYTHONPATH=python \
-        .venv/bin/python cpp/bench/bench_montecarlo.py [--runs 100] [--full 1000] [--scenario bennu]
+    TSE3GNC_CORE_DIR=<dir of _core*.so> PYTHONPATH=python .venv/bin/python cpp/bench/bench_montecarlo.py \
+        [--scenario bennu_clear] [--runs 60] [--scaling 100,1000] [--scaling-duration 30] \
+        [--summary-from 10000]
 
-Throughput is measured on a LocalCluster started (and warmed up: modules imported) before the clock starts,
-through montecarlo(scheduler=...), so it counts task overhead, result transfer and the client writing every
-run file, but not the cluster start-up, which --full includes. Prints "BENCH <name> <value> <unit>" lines.
+Throughput: a LocalCluster is started (and warmed up: modules imported) before the clock starts, and the
+campaign is run through montecarlo(scheduler=...), so runs/s counts task overhead, result transfer, merging
+and storing, not the cluster start-up. Each run records its own time split (setup, C++ loop, Python
+post-processing and reduction, the client's storage); the busy fraction is the workers' summed run time over
+workers x wall, so 1 - busy is the Dask and idle share. Worker CPU seconds come from the worker processes'
+getrusage. The load average is printed before each part: on a shared machine it is part of the figure.
+
+Scaling: each size is a fresh process (so its peak RSS is its own) running montecarlo on a 2-worker
+LocalCluster of the short scenario; sizes from --summary-from on use the "summary" retention policy.
+Prints "BENCH <name> <value> <unit>" lines.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import logging
+import os
+import resource
 import shutil
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
-
-from distributed import Client, LocalCluster
-
-import tse3gnc.campaign as mc
-from tse3gnc.scenario import Scenario
 
 DISP = {
     "sigma_theta_deg": 5.0, "sigma_r_m": 50.0, "sigma_omega_dps": 1.0, "sigma_v_mps": 0.05,
@@ -33,14 +41,29 @@ def report(name: str, value: float, unit: str) -> None:
     print(f"BENCH {name} {value:.6g} {unit}", flush=True)
 
 
+def load() -> str:
+    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+
+
 def _warm() -> bool:
     import tse3gnc.campaign  # noqa: F401  (imports numpy, the C++ module and the package)
 
     return True
 
 
-def throughput(scenario: Scenario, workers: int, runs: int, tmp: Path) -> float:
-    cluster = LocalCluster(
+def _cpu_s() -> float:
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+def _maxrss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def _cluster(workers: int):
+    from distributed import LocalCluster
+
+    return LocalCluster(
         n_workers=workers,
         threads_per_worker=1,
         processes=True,
@@ -48,53 +71,119 @@ def throughput(scenario: Scenario, workers: int, runs: int, tmp: Path) -> float:
         scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
         silence_logs=logging.ERROR,
     )
+
+
+def throughput(scenario, workers: int, runs: int, tmp: Path) -> dict:
+    import numpy as np
+    from distributed import Client
+
+    import tse3gnc.campaign as mc
+
+    print(f"# {workers} worker(s), {runs} runs, load average {load()}", flush=True)
+    cluster = _cluster(workers)
     try:
         with Client(cluster) as client:
             client.run(_warm)
+            cpu0 = sum(client.run(_cpu_s).values())
             out = tmp / f"w{workers}"
             s = mc.montecarlo(scenario, runs, scheduler=cluster.scheduler_address, out=out, progress=False,
                               figures=False)  # fmt: skip
-            wall = s["runs_s"]  # first task submitted to last run file written
+            cpu = sum(client.run(_cpu_s).values()) - cpu0
     finally:
         cluster.close()
-    # Busy fraction: the share of the workers' wall time spent inside runs. Unlike the runs/s ratio it does
-    # not depend on what else the machine runs, so it isolates the campaign's own overhead.
-    busy = sum(mc.load_run(p)["summary"]["worker_s"] for p in mc.finished_runs(out).values())
-    report(f"mc_worker_busy_fraction_{workers}_workers", 100.0 * busy / (workers * wall), "%")
-    return runs / wall
+    runs_ds, _ = mc.open_campaign(out)
+    part = {
+        k: float(np.sum(runs_ds[k].values)) for k in ("setup_s", "loop_s", "post_s", "worker_s", "store_s")
+    }
+    wall = s["runs_s"]
+    tag = f"{workers}_worker{'s' if workers > 1 else ''}"
+    report(f"mc_runs_per_s_{tag}", runs / wall, "runs/s")
+    report(f"mc_worker_busy_fraction_{tag}", 100.0 * part["worker_s"] / (workers * wall), "%")
+    report(f"mc_worker_cpu_per_run_{tag}", cpu / runs, "s")
+    for k in ("loop_s", "setup_s", "post_s"):
+        report(f"mc_share_{k[:-2]}_{tag}", 100.0 * part[k] / part["worker_s"], "% of worker time")
+    report(f"mc_client_store_per_run_{tag}", 1e3 * s["store_s"] / runs, "ms")
+    report(f"mc_client_merge_per_run_{tag}", 1e3 * s["merge_s"] / runs, "ms")
+    return {"rate": runs / wall, "loop": part["loop_s"] / runs}
+
+
+def one(n: int, retention: str, duration: float, scenario_name: str, out: Path) -> dict:
+    """A campaign of n runs in this (fresh) process: its figures as a dict."""
+    from distributed import Client
+
+    import tse3gnc.campaign as mc
+    from tse3gnc.scenario import Scenario
+
+    s = Scenario.load(scenario_name).with_overrides(top={"duration_s": duration}, dispersions=DISP)
+    cluster = _cluster(2)
+    try:
+        with Client(cluster) as client:
+            client.run(_warm)
+            t0 = time.perf_counter()
+            summ = mc.montecarlo(s, n, scheduler=cluster.scheduler_address, out=out, progress=False,
+                                 retention=retention)  # fmt: skip
+            wall = time.perf_counter() - t0
+            worker_mb = max(client.run(_maxrss_mb).values())
+    finally:
+        cluster.close()
+    size = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
+    return {
+        "wall_s": wall,
+        "client_mb": _maxrss_mb(),
+        "worker_mb": worker_mb,
+        "store_mb": size / 1e6,
+        "fixed_s": summ["startup_s"] + summ["statistics_s"],
+    }
+
+
+def scaling(sizes: list[int], summary_from: int, duration: float, scenario: str, tmp: Path) -> None:
+    for n in sizes:
+        ret = "summary" if n >= summary_from else "decimated"
+        print(f"# scaling: {n} runs ({ret}), {scenario} {duration:g} s, load average {load()}", flush=True)
+        out = tmp / f"scale_{n}"
+        cmd = [sys.executable, __file__, "--one", str(n), ret, str(duration), scenario, str(out)]
+        res = subprocess.run(cmd, capture_output=True, text=True, check=True)
+        r = json.loads(res.stdout.strip().splitlines()[-1])
+        t0 = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "tse3gnc.cli", "report", str(out)], capture_output=True, check=True
+        )
+        r["report_s"] = time.perf_counter() - t0
+        for k, unit in (("wall_s", "s"), ("client_mb", "MB"), ("worker_mb", "MB"), ("store_mb", "MB"),
+                        ("report_s", "s"), ("fixed_s", "s")):  # fmt: skip
+            report(f"mc_scaling_{n}_{ret}_{k[:-3] if k.endswith('_mb') else k[:-2]}", r[k], unit)
+        report(f"mc_scaling_{n}_{ret}_store_per_run", 1e3 * r["store_mb"] / n, "kB")
+        shutil.rmtree(out, ignore_errors=True)
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--scenario", default="bennu")
-    p.add_argument("--runs", type=int, default=100, help="runs per throughput measurement")
-    p.add_argument(
-        "--full", type=int, default=0, help="also run a whole campaign of this many runs (2 workers)"
-    )
+    p.add_argument("--scenario", default="bennu_clear")
+    p.add_argument("--runs", type=int, default=60, help="runs per worker for the throughput measurement")
+    p.add_argument("--scaling", default="100,1000", help="campaign sizes for the scaling table ('' for none)")
+    p.add_argument("--scaling-duration", type=float, default=30.0, help="scenario duration for scaling [s]")
+    p.add_argument("--summary-from", type=int, default=10000, help="sizes from this on keep summaries only")
+    p.add_argument("--one", nargs=5, help=argparse.SUPPRESS)
     args = p.parse_args()
-    scenario = Scenario.load(args.scenario).with_overrides(dispersions=DISP)
-    dur = scenario.config["duration_s"]
+    if args.one:
+        n, ret, dur, name, out = args.one
+        print(json.dumps(one(int(n), ret, float(dur), name, Path(out))))
+        return
+    from tse3gnc.scenario import Scenario
+
+    print(f"# {os.cpu_count()} cores; load average {load()}", flush=True)
     tmp = Path(tempfile.mkdtemp(prefix="bench_mc_"))
     try:
-        n0 = max(5, args.runs // 10)
-        s0 = mc.montecarlo(scenario, n0, workers=0, out=tmp / "serial", progress=False, figures=False)
-        serial = s0["runs_per_s"]
-        report(f"mc_{args.scenario}_{dur:.0f}s_in_process", serial, "runs/s")
-        r1 = throughput(scenario, 1, args.runs, tmp)
-        report(f"mc_{args.scenario}_{dur:.0f}s_1_worker", r1, "runs/s")
-        r2 = throughput(scenario, 2, args.runs, tmp)
-        report(f"mc_{args.scenario}_{dur:.0f}s_2_workers", r2, "runs/s")
-        report("mc_parallel_efficiency_2_workers", 100.0 * r2 / (2.0 * r1), "%")
-        report("mc_1000_runs_projected_2_workers", 1000.0 / r2, "s")
-        if args.full:
-            t0 = time.perf_counter()
-            s = mc.montecarlo(scenario, args.full, workers=2, out=tmp / "full", progress=False)
-            wall = time.perf_counter() - t0
-            report(f"mc_{args.scenario}_{args.full}_runs_campaign_wall", wall, "s")
-            report(f"mc_{args.scenario}_{args.full}_runs_converged", 100.0 * s["converged_fraction"], "%")
-            if s.get("nees_band_fraction") is not None:
-                report(f"mc_{args.scenario}_{args.full}_runs_nees_band", 100.0 * s["nees_band_fraction"], "%")
-                report(f"mc_{args.scenario}_{args.full}_runs_mean_nees", s["mean_nees"], "1")
+        if args.runs:
+            scenario = Scenario.load(args.scenario).with_overrides(dispersions=DISP)
+            r1 = throughput(scenario, 1, args.runs, tmp)
+            r2 = throughput(scenario, 2, 2 * args.runs, tmp)
+            report("mc_parallel_efficiency_2_workers", 100.0 * r2["rate"] / (2.0 * r1["rate"]), "%")
+            report("mc_loop_slowdown_2_vs_1_workers", r2["loop"] / r1["loop"], "x")
+            report("mc_1000_runs_projected_2_workers", 1000.0 / r2["rate"], "s")
+        sizes = [int(x) for x in args.scaling.split(",") if x.strip()]
+        if sizes:
+            scaling(sizes, args.summary_from, args.scaling_duration, args.scenario, tmp)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

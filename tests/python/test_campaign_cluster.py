@@ -22,7 +22,7 @@ from tse3gnc.scenario import Scenario
 
 DISP = {"sigma_r_m": 50.0, "sigma_v_mps": 0.05, "mass_rel": 0.05, "c20_rel": 0.2}
 RUNS, SEED = 48, 21
-TIMINGS = ("setup_s", "loop_s", "post_s", "worker_s", "store_s")
+TIMINGS = ("setup_s", "loop_s", "post_s", "worker_s", "store_s", "loop_cpu_s", "cpu_s")
 
 
 def _dask_cli() -> list[str] | None:

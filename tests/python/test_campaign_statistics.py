@@ -92,7 +92,7 @@ def test_one_and_two_workers_give_identical_statistics(campaigns):
     for k in s1.data_vars:
         np.testing.assert_array_equal(s1[k].values, s2[k].values, err_msg=k)
     for k in r1.data_vars:
-        if k not in ("setup_s", "loop_s", "post_s", "worker_s", "store_s"):
+        if k not in ("setup_s", "loop_s", "post_s", "worker_s", "store_s", "loop_cpu_s", "cpu_s"):
             np.testing.assert_array_equal(r1[k].values, r2[k].values, err_msg=k)
     timing = {"wall_s", "startup_s", "runs_s", "statistics_s", "merge_s", "store_s", "runs_per_s", "workers"}
     for k in one:

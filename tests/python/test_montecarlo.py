@@ -178,7 +178,7 @@ DISP = {
     "mass_rel": 0.05, "inertia_rel": 0.05, "mu_rel": 0.05, "c20_rel": 0.2, "c22_rel": 0.2,
 }  # fmt: skip
 #: Per-run variables that measure time, not results.
-TIMINGS = ("setup_s", "loop_s", "post_s", "worker_s", "store_s")
+TIMINGS = ("setup_s", "loop_s", "post_s", "worker_s", "store_s", "loop_cpu_s", "cpu_s")
 
 
 def _small(duration: float = 20.0) -> Scenario:

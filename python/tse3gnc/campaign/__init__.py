@@ -27,7 +27,8 @@ over the stored rows).
   ``delta_v_mps``, ``t_collision_s``, ``min_surface_level``, ``updates_gated``, ``meas_dropped``,
   ``meas_repeated``, ``stale_rejected``, ``gate_recoveries``, ``completed``, ``collided``, ``nis_dof``,
   ``samples``; the timings ``setup_s``, ``loop_s`` (the C++ loop), ``post_s`` (Python post-processing and
-  reduction), ``worker_s`` (the whole run on the worker), ``store_s`` (the client's write, per run); the
+  reduction), ``worker_s`` (the whole run on the worker), ``store_s`` (the client's write, per run),
+  ``loop_cpu_s`` and ``cpu_s`` (CPU seconds of the loop and of the whole run: unaffected by other load); the
   dispersed values: truth-only ``dtheta_rad``, ``dr_m``, ``domega_rps``, ``dv_mps`` (run, 3),
   ``mass_scale``, ``inertia_scale`` (run, 3), ``mu_scale``, ``c20_scale``, ``c22_scale``, and one variable
   per path entry named by its path with "." -> "_" (``spacecraft_mass_kg``; ``<name>_choice``, the index,

@@ -103,7 +103,7 @@ def simulate(
     """Run `index` of the campaign with master seed `seed`: (scalar row, series). Deterministic in
     (scenario, seed, index, nav). paths: the scenario's path dispersions (default: parsed from it; a
     campaign passes the list dispersions.check gave once)."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     if paths is None:
         paths = dispersions.entries(scenario)
     nav = resolve_nav(scenario, nav)
@@ -111,9 +111,9 @@ def simulate(
     d = dispersions.draw(scenario.config.get("dispersions"), rng, paths)
     dispersed = dispersions.apply_paths(scenario, d["paths"])
     cfg = dispersions.apply(sim_config(dispersed, seed=sim_seed, nav=nav), d)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.thread_time()
     data = _closed_loop(cfg)
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.thread_time()
     s = summarize(data, scenario.name, sim_seed, nav)
     err = np.asarray(data["err"], dtype=float)
     u = np.asarray(data["u"], dtype=float)
@@ -148,6 +148,10 @@ def simulate(
     row["setup_s"] = t1 - t0  # seeding, dispersion draw, configuration
     row["post_s"] = time.perf_counter() - t2  # Python: post-processing, summary, series
     row["worker_s"] = time.perf_counter() - t0
+    # CPU seconds of this thread (the C++ loop runs in it, without the GIL): unlike the wall times above,
+    # they do not grow when other processes share the cores
+    row["loop_cpu_s"] = c2 - c1
+    row["cpu_s"] = time.thread_time() - c0
     return row, series
 
 
@@ -191,7 +195,7 @@ def run_batch(
         except Exception as exc:  # noqa: BLE001 - reported per run, the others go on
             out.failed[int(i)] = f"{type(exc).__name__}: {exc}"
             continue
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         if len(series["nees"]) > grid.K:
             raise ValueError(f"run {i}: {len(series['nees'])} samples, more than the grid's {grid.K}")
         for k, v in series.items():
@@ -203,6 +207,7 @@ def run_batch(
         dt = time.perf_counter() - t0
         row["post_s"] += dt
         row["worker_s"] += dt
+        row["cpu_s"] += time.thread_time() - c0
         out.rows.append(row)
     out.moments = mom.to_arrays()
     return out

@@ -175,4 +175,6 @@ def summarize_campaign(runs: Any, st: Any, m: Moments, manifest: dict[str, Any])
         "run_setup_s_mean": _mean_of(runs, "setup_s"),
         "run_post_s_mean": _mean_of(runs, "post_s"),
         "run_store_s_mean": _mean_of(runs, "store_s"),
+        "run_loop_cpu_s_mean": _mean_of(runs, "loop_cpu_s"),
+        "run_cpu_s_mean": _mean_of(runs, "cpu_s"),
     }
