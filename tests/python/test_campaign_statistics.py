@@ -158,3 +158,23 @@ def test_retention_policies_keep_what_they_say(tmp_path):
     full, dec = mc.open_campaign(tmp_path / "full")[0], mc.open_campaign(tmp_path / "decimated")[0]
     np.testing.assert_array_equal(dec["nees"].values, full["nees"].values[:, ::10])
     assert dec["err"].dims == ("run", "time", "component")
+
+
+def test_the_store_can_be_an_fsspec_url():
+    # An object store on a cluster is a URL like s3://bucket/campaign; fsspec's in-memory file system
+    # stands in for it here: the campaign writes, resumes and reports through the URL alone.
+    fsspec = pytest.importorskip("fsspec")
+    s = _scenario()
+    url = "memory://tse3gnc-test/campaign"
+    try:
+        first = mc.montecarlo(s, 3, workers=0, out=url, seed=2, progress=False, figures=False)
+        more = mc.montecarlo(s, 5, workers=0, out=url, seed=2, progress=False, figures=False)
+        assert first["runs"] == 3 and more["runs"] == 5 and more["runs_new"] == 2
+        names = {
+            p.rsplit("/", 1)[-1]
+            for p in fsspec.filesystem("memory").ls("/tse3gnc-test/campaign", detail=False)
+        }
+        assert {"campaign.zarr", "summary.json"} <= names
+        assert mc.open_campaign(url)[0]["run"].values.tolist() == [0, 1, 2, 3, 4]
+    finally:
+        fsspec.filesystem("memory").rm("/tse3gnc-test", recursive=True)

@@ -12,22 +12,22 @@ __all__ = ["figures"]
 
 
 def _png(fig: Any) -> bytes:
-    import matplotlib.pyplot as plt
-
     buf = io.BytesIO()
     fig.tight_layout()
     fig.savefig(buf, format="png", dpi=120)
-    plt.close(fig)
     return buf.getvalue()
+
+
+def _fig(rows: int, cols: int, size: tuple[float, float], sharex: bool = False) -> tuple[Any, Any]:
+    """A Figure without pyplot (no global state, no GUI backend: cheaper to import and to make)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=size)
+    return fig, fig.subplots(rows, cols, sharex=sharex)
 
 
 def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
     """{"nees.png", "envelopes.png", "convergence.png": PNG bytes} (the first only if the filter ran)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     out: dict[str, bytes] = {}
     t = st["time"].values
     n = summary["runs"]
@@ -36,7 +36,7 @@ def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
         f"filter = {summary.get('filter')})"
     )
     if summary.get("nees_band_fraction") is not None:
-        fig, axes = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+        fig, axes = _fig(2, 1, (8, 6.5), sharex=True)
         for ax, name, dof in ((axes[0], "nees", summary["nees_dof"]), (axes[1], "nis", summary["nis_dof"])):
             mean = st[f"{name}_mean"].values
             m = np.isfinite(mean)
@@ -60,7 +60,7 @@ def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
         axes[1].set_xlabel("t [s]")
         fig.suptitle(title, fontsize=10)
         out["nees.png"] = _png(fig)
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    fig, axes = _fig(2, 2, (10, 6.5), sharex=True)
     panels = (
         ("pos_err", "tracking position error [m]"),
         ("att_err", "tracking attitude error [deg]"),
@@ -82,7 +82,7 @@ def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{title}: error envelopes across runs", fontsize=10)
     out["envelopes.png"] = _png(fig)
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, ax = _fig(1, 1, (7, 4))
     c = np.where(runs["completed"].values, runs["t_pos_5pct_s"].values, np.nan)
     c = c[np.isfinite(c)]
     if c.size:

@@ -283,6 +283,7 @@ class Store:
                     chunks=v.shape,
                     dimension_names=dims,
                     attributes={"parts": list(parts)},
+                    compressors=None,  # rewritten at every commit: compressing it costs more than it saves
                 )
             arrays[field][...] = v
 
