@@ -13,7 +13,6 @@ __all__ = ["figures"]
 
 def _png(fig: Any) -> bytes:
     buf = io.BytesIO()
-    fig.tight_layout()
     fig.savefig(buf, format="png", dpi=120)
     return buf.getvalue()
 
@@ -23,7 +22,29 @@ def _fig(rows: int, cols: int, size: tuple[float, float], sharex: bool = False) 
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=size)
+    # fixed margins: a layout engine (tight, constrained) renders the figure once more to measure it, which
+    # doubled the cost of the figures
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.1, top=0.86, hspace=0.3, wspace=0.3)
     return fig, fig.subplots(rows, cols, sharex=sharex)
+
+
+_MAX_POINTS = 1000
+
+
+def _thin(y: np.ndarray, kind: str) -> np.ndarray:
+    """At most about _MAX_POINTS samples for drawing: windows of w samples give their first sample, or their
+    minimum ("min", "lo") or maximum ("max", "hi"), so an envelope stays an envelope."""
+    w = -(-len(y) // _MAX_POINTS)
+    if w <= 1:
+        return y
+    pad = np.full(-len(y) % w, np.nan)
+    blocks = np.concatenate([y, pad]).reshape(-1, w)
+    with np.errstate(invalid="ignore"):
+        if kind in ("min", "lo"):
+            return np.fmin.reduce(blocks, axis=1)
+        if kind in ("max", "hi"):
+            return np.fmax.reduce(blocks, axis=1)
+    return blocks[:, 0]
 
 
 def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
@@ -70,11 +91,12 @@ def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
     for ax, (key, label) in zip(axes.ravel(), panels, strict=True):
 
         def pos(name: str, key: str = key) -> np.ndarray:
-            return np.maximum(st[f"{key}_{name}"].values, 1e-12)  # log axes
+            return _thin(np.maximum(st[f"{key}_{name}"].values, 1e-12), name)  # log axes
 
-        ax.fill_between(t, pos("min"), pos("max"), color="tab:blue", alpha=0.12, label="min-max")
-        ax.fill_between(t, pos("lo"), pos("hi"), color="tab:blue", alpha=0.3, label="mean +- 1.96 sd")
-        ax.plot(t, pos("mean"), color="tab:blue", lw=1.0, label="mean")
+        tt = _thin(t, "mean")
+        ax.fill_between(tt, pos("min"), pos("max"), color="tab:blue", alpha=0.12, label="min-max")
+        ax.fill_between(tt, pos("lo"), pos("hi"), color="tab:blue", alpha=0.3, label="mean +- 1.96 sd")
+        ax.plot(tt, pos("mean"), color="tab:blue", lw=1.0, label="mean")
         ax.set_yscale("log")
         ax.set_ylabel(label, fontsize=9)
         ax.legend(fontsize=8)
