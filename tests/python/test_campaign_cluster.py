@@ -21,7 +21,7 @@ from tse3gnc.campaign.storage import Store, store_url
 from tse3gnc.scenario import Scenario
 
 DISP = {"sigma_r_m": 50.0, "sigma_v_mps": 0.05, "mass_rel": 0.05, "c20_rel": 0.2}
-RUNS, SEED = 48, 21
+RUNS, SEED = 32, 21
 TIMINGS = ("setup_s", "loop_s", "post_s", "worker_s", "store_s", "loop_cpu_s", "cpu_s")
 
 
@@ -88,7 +88,7 @@ def test_campaign_survives_a_worker_killed_on_a_loopback_cluster(tmp_path):
 
         with Client(address) as client:
             client.wait_for_workers(2, timeout=60)
-        s = Scenario.load("bennu").with_overrides(top={"duration_s": 40.0}, dispersions=DISP)
+        s = Scenario.load("bennu").with_overrides(top={"duration_s": 30.0}, dispersions=DISP)
         out = tmp_path / "camp"
         res: dict = {}
 

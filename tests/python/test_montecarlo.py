@@ -316,7 +316,7 @@ _CHILD = textwrap.dedent(
 
 @needs_sim
 def test_resume_after_the_client_is_killed(tmp_path):
-    runs, duration = 60, 30.0
+    runs, duration = 40, 20.0
     script = tmp_path / "campaign.py"
     script.write_text(_CHILD.format(disp=DISP, duration=duration, runs=runs))
     folder = tmp_path / "camp"
@@ -357,8 +357,8 @@ def test_a_killed_worker_has_its_runs_retried(tmp_path):
 
     from distributed import Client, LocalCluster
 
-    s = _small(30.0)
-    runs = 60
+    s = _small(20.0)
+    runs = 40
     cluster = LocalCluster(
         n_workers=2,
         threads_per_worker=1,

@@ -22,6 +22,8 @@ from .storage import Store, manifest, store_url, write_file
 
 __all__ = ["montecarlo"]
 
+_COMMIT_RUNS = 32
+
 
 def _check_int(name: str, x: Any, lowest: int) -> None:
     if isinstance(x, bool) or not isinstance(x, int | np.integer) or x < lowest:
@@ -57,9 +59,9 @@ def montecarlo(
       of the scenario's [dispersions] retention (both become part of the configuration hash).
     batch: runs per task (default: guided, from 32 down to 1 at the end). retries: Dask retries of a task
       whose worker died or that raised. commit_s: the client buffers finished batches and commits them to
-      the store at most every commit_s seconds (and at the end, or on Ctrl-C): one atomic commit per
-      flush; a client killed without warning loses at most the last commit_s seconds of runs, which a
-      resume reruns with the same results.
+      the store at most every commit_s seconds, once 32 runs are waiting or 6 commit_s have passed (and
+      at the end, or on Ctrl-C): one atomic commit per flush; a client killed without warning loses at
+      most the runs of the last 6 commit_s seconds, which a resume reruns with the same results.
 
     The summary (also out/summary.json) has the statistics of all finished runs (statistics.summarize_
     campaign) and, for this invocation: wall_s (startup_s, runs_s, statistics_s its parts), runs_new,
@@ -126,7 +128,12 @@ def montecarlo(
             merged.merge(Moments.from_arrays(res.moments or {}))
             acc["merge_s"] += time.perf_counter() - t
             buffer.append(res)
-            if time.perf_counter() - acc["flushed"] >= commit_s:
+            # a commit costs about 0.2 CPU-s (one write per array): at least commit_s apart, and with at
+            # least _COMMIT_RUNS runs unless 6 commit_s have passed (a slow or loaded machine)
+            waited = time.perf_counter() - acc["flushed"]
+            if waited >= commit_s and (
+                sum(len(b.rows) for b in buffer) >= _COMMIT_RUNS or waited >= 6 * commit_s
+            ):
                 flush()
         bar.update(len(res.rows) + len(res.failed))
         acc["last"] = time.perf_counter()
