@@ -54,8 +54,35 @@ if(TSE3GNC_BUILD_TESTS)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
     target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings GTest::gtest GTest::gtest_main)
+    if(name MATCHES "^test_no_exceptions")  # the embedded build (issue 17)
+      target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti)
+    endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
+
+  # Fuzzing (issue 17): libFuzzer targets over the parsers (tests/fuzz/fuzz_*.cpp), clang's sanitized build
+  # only. Each ctest is a short run (FUZZ_RUNS executions from the checked-in seed corpus; new inputs go to
+  # a scratch directory in the build tree, never into the corpus); `make fuzz` runs 1e6 each.
+  set(TSE3GNC_FUZZ_RUNS 10000 CACHE STRING "Executions per fuzz target in its ctest")
+  if(TSE3GNC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    file(GLOB TSE3GNC_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz_*.cpp)
+    foreach(src IN LISTS TSE3GNC_FUZZ_SOURCES)
+      get_filename_component(name ${src} NAME_WE)
+      if(TSE3GNC_TEST_FILTER AND NOT name MATCHES "${TSE3GNC_TEST_FILTER}")
+        continue()
+      endif()
+      string(REPLACE "fuzz_" "" corpus ${name})
+      add_executable(${name} ${src})
+      target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
+      target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+      target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+      file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz/${corpus})
+      add_test(NAME fuzz.${corpus} COMMAND ${name} -runs=${TSE3GNC_FUZZ_RUNS} -seed=1 -max_len=4096 -timeout=10
+                                           ${CMAKE_BINARY_DIR}/fuzz/${corpus}
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/corpus/${corpus})
+      set_tests_properties(fuzz.${corpus} PROPERTIES TIMEOUT 300)
+    endforeach()
+  endif()
 
   # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project (with
   # the same compiler; in a sanitized build, with the sanitizers too).

@@ -10,6 +10,7 @@ SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev
 
 .PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
+.PHONY: fuzz cross
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
@@ -65,6 +66,18 @@ san: sysdeps
 sanitize: san
 	cd $(SAN_BUILD) && TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
+# Fuzzing (issue 17): the parsers' libFuzzer targets (tests/fuzz/fuzz_*.cpp; clang, ASan + UBSan),
+# FUZZ_RUNS executions each from the checked-in seed corpus. `make sanitize` (hence make test) builds them too
+# and runs 1e4 each as the ctests fuzz.mesh and fuzz.sh.
+FUZZ_BUILD := build/fuzz
+FUZZ_RUNS ?= 1000000
+fuzz: sysdeps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
+	      -DCMAKE_CXX_FLAGS_DEBUG="-g1" -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
+	      -DTSE3GNC_INSTALL=OFF -DTSE3GNC_TEST_FILTER='^fuzz_' -DTSE3GNC_FUZZ_RUNS=$(FUZZ_RUNS) >/dev/null
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	cd $(FUZZ_BUILD) && ctest --output-on-failure -R '^fuzz[.]'
 
 py-test: py
 	$(VENV)/bin/pytest -q tests/python

@@ -10,13 +10,13 @@
 #pragma once
 
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "tse3gnc/conventions.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 
 namespace tse3gnc::srp {
 
@@ -64,10 +64,9 @@ struct Cannonball {
   /// Throws std::invalid_argument on area <= 0 or Cr outside [0, 2].
   Cannonball(S area, S cr, const Vec3<S>& cp_offset_S = Vec3<S>::Zero())
       : area_(area), cr_(cr), cp_(cp_offset_S) {
-    if (!(std::isfinite(area) && area > S(0)))
-      throw std::invalid_argument("area must be a finite number > 0");
-    if (!(std::isfinite(cr) && cr >= S(0) && cr <= S(2))) throw std::invalid_argument("cr must be in [0, 2]");
-    if (!cp_offset_S.allFinite()) throw std::invalid_argument("cp_offset must be finite");
+    if (!(std::isfinite(area) && area > S(0))) raise_invalid_argument("area must be a finite number > 0");
+    if (!(std::isfinite(cr) && cr >= S(0) && cr <= S(2))) raise_invalid_argument("cr must be in [0, 2]");
+    if (!cp_offset_S.allFinite()) raise_invalid_argument("cp_offset must be finite");
   }
   S area() const noexcept { return area_; }
   S cr() const noexcept { return cr_; }
@@ -112,15 +111,15 @@ class Plates {
     for (size_t k = 0; k < f_.size(); ++k) {
       Facet<S>& f = f_[k];
       const std::string id = "facet " + std::to_string(k) + ": ";
-      if (!(std::isfinite(f.area) && f.area > S(0))) throw std::invalid_argument(id + "area must be > 0");
+      if (!(std::isfinite(f.area) && f.area > S(0))) raise_invalid_argument(id + "area must be > 0");
       if (!f.normal.allFinite() || !(f.normal.norm() > S(0)))
-        throw std::invalid_argument(id + "normal must be non-zero");
-      if (!f.centroid.allFinite()) throw std::invalid_argument(id + "centroid must be finite");
+        raise_invalid_argument(id + "normal must be non-zero");
+      if (!f.centroid.allFinite()) raise_invalid_argument(id + "centroid must be finite");
       for (S c : {f.specular, f.diffuse, f.absorbed})
         if (!(c >= S(0) && c <= S(1)))
-          throw std::invalid_argument(id + "specular, diffuse, absorbed must be in [0, 1]");
+          raise_invalid_argument(id + "specular, diffuse, absorbed must be in [0, 1]");
       if (std::abs(static_cast<double>(f.specular + f.diffuse + f.absorbed) - 1.0) > 1e-9)
-        throw std::invalid_argument(id + "specular + diffuse + absorbed must be 1");
+        raise_invalid_argument(id + "specular + diffuse + absorbed must be 1");
       f.normal.normalize();
     }
   }

@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -25,6 +24,7 @@
 
 #include "tse3gnc/dynamics/gravity/field.hpp"
 #include "tse3gnc/dynamics/gravity/mesh.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 
 // GCC 12 flags Eigen's AVX-512 reductions and sqrt (built on _mm512_undefined_pd) as uninitialized under
 // -march=native: a known false positive, silenced for this header only.
@@ -75,7 +75,7 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   /// Field of the mesh with total GM = mu (density mu/(G volume)).
   static Polyhedron from_mu(const TriMesh& mesh, S mu) {
     if (!(std::isfinite(static_cast<double>(mu)) && mu > S(0)))
-      throw std::invalid_argument("mu must be a finite number > 0");
+      raise_invalid_argument("mu must be a finite number > 0");
     Polyhedron p(mesh);
     p.G_rho_ = mu / S(p.volume_);
     return p;
@@ -83,9 +83,9 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   /// Field of the mesh with density rho [kg/m^3] (G in SI unless given).
   static Polyhedron from_density(const TriMesh& mesh, S density, S G = S(G_SI)) {
     if (!(std::isfinite(static_cast<double>(density)) && density > S(0)))
-      throw std::invalid_argument("density must be a finite number > 0");
+      raise_invalid_argument("density must be a finite number > 0");
     if (!(std::isfinite(static_cast<double>(G)) && G > S(0)))
-      throw std::invalid_argument("G must be a finite number > 0");
+      raise_invalid_argument("G must be a finite number > 0");
     Polyhedron p(mesh);
     p.G_rho_ = G * density;
     return p;

@@ -16,13 +16,13 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "tse3gnc/dynamics/gravity/field.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 
 namespace tse3gnc::gravity {
 
@@ -53,21 +53,21 @@ class SphericalHarmonics : public FieldBase<SphericalHarmonics<S, Nmax>, S> {
   /// (mu carries the mass). Throws std::invalid_argument naming the bad argument.
   SphericalHarmonics(S mu, S r_ref, const Matrix& C, const Matrix& Sn, bool normalized) {
     using std::isfinite;
-    if (!(isfinite(mu) && mu > S(0))) throw std::invalid_argument("mu must be a finite number > 0");
-    if (!(isfinite(r_ref) && r_ref > S(0))) throw std::invalid_argument("r_ref must be a finite number > 0");
+    if (!(isfinite(mu) && mu > S(0))) raise_invalid_argument("mu must be a finite number > 0");
+    if (!(isfinite(r_ref) && r_ref > S(0))) raise_invalid_argument("r_ref must be a finite number > 0");
     if (C.rows() < 1 || C.rows() != C.cols())
-      throw std::invalid_argument("C must be a square (N+1, N+1) matrix with N >= 0");
+      raise_invalid_argument("C must be a square (N+1, N+1) matrix with N >= 0");
     if (Sn.rows() != C.rows() || Sn.cols() != C.cols())
-      throw std::invalid_argument("S must have the same shape as C, (N+1, N+1)");
+      raise_invalid_argument("S must have the same shape as C, (N+1, N+1)");
     const int N = static_cast<int>(C.rows()) - 1;
     if (N > Nmax)
-      throw std::invalid_argument("C: degree " + std::to_string(N) + " exceeds the compiled maximum " +
-                                  std::to_string(Nmax));
+      raise_invalid_argument("C: degree " + std::to_string(N) + " exceeds the compiled maximum " +
+                             std::to_string(Nmax));
     for (int n = 0; n <= N; ++n)
       for (int m = 0; m <= n; ++m)
-        if (!isfinite(C(n, m)) || !isfinite(Sn(n, m))) throw std::invalid_argument("C and S must be finite");
+        if (!isfinite(C(n, m)) || !isfinite(Sn(n, m))) raise_invalid_argument("C and S must be finite");
     if (std::abs(static_cast<double>(C(0, 0)) - 1.0) > 1e-12)
-      throw std::invalid_argument("C[0,0] must be 1 (mu carries the mass)");
+      raise_invalid_argument("C[0,0] must be 1 (mu carries the mass)");
     mu_ = mu;
     R_ = r_ref;
     N_ = N;
