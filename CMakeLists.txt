@@ -41,6 +41,24 @@ if(TSE3GNC_SANITIZE)
 endif()
 
 # ---------------------------------------------------------------------------------------------------------
+# The C interface (issue 17): tse3gnc::c, a small static library (cpp/src/c_api.cpp, header
+# tse3gnc/c/tse3gnc.h) compiled without exceptions and RTTI; it uses no heap. C users need neither Eigen nor
+# the C++ headers (the C++ link language is recorded in the export, so link with a C++-aware driver).
+option(TSE3GNC_BUILD_C "Build the C interface library tse3gnc::c" ON)
+if(TSE3GNC_BUILD_C AND NOT SKBUILD)
+  add_library(tse3gnc_c STATIC cpp/src/c_api.cpp)
+  add_library(tse3gnc::c ALIAS tse3gnc_c)
+  set_target_properties(tse3gnc_c PROPERTIES EXPORT_NAME c POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(tse3gnc_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+                                              $<INSTALL_INTERFACE:include>)
+  target_link_libraries(tse3gnc_c PRIVATE $<BUILD_INTERFACE:tse3gnc> $<BUILD_INTERFACE:tse3gnc_warnings>)
+  target_compile_options(tse3gnc_c PRIVATE -fno-exceptions -fno-rtti)
+  target_compile_definitions(tse3gnc_c PRIVATE TSE3GNC_VERSION_STRING="${PROJECT_VERSION}"
+                             TSE3GNC_VERSION_MAJOR=${PROJECT_VERSION_MAJOR} TSE3GNC_VERSION_MINOR=${PROJECT_VERSION_MINOR}
+                             TSE3GNC_VERSION_PATCH=${PROJECT_VERSION_PATCH})
+endif()
+
+# ---------------------------------------------------------------------------------------------------------
 if(TSE3GNC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -54,6 +72,9 @@ if(TSE3GNC_BUILD_TESTS)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
     target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings GTest::gtest GTest::gtest_main)
+    if(name MATCHES "^test_(c_api|float)" AND TARGET tse3gnc_c)
+      target_link_libraries(${name} PRIVATE tse3gnc_c)
+    endif()
     if(name MATCHES "^test_no_exceptions")  # the embedded build (issue 17)
       target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti)
     endif()
@@ -102,6 +123,26 @@ if(TSE3GNC_BUILD_TESTS)
                      --build-options ${_example_options}
                      --test-command tse3gnc_example)
     set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+    # The C interface from a pure C program, against the C++ loop (cpp/examples/c).
+    if(TARGET tse3gnc_c)
+      set(_c_example_options ${_example_options})
+      if(CMAKE_CXX_COMPILER MATCHES "clang[+][+]")
+        string(REPLACE "clang++" "clang" _c_compiler ${CMAKE_CXX_COMPILER})
+        list(APPEND _c_example_options -DCMAKE_C_COMPILER=${_c_compiler})
+      elseif(CMAKE_CXX_COMPILER MATCHES "g[+][+]")
+        string(REPLACE "g++" "gcc" _c_compiler ${CMAKE_CXX_COMPILER})
+        list(APPEND _c_example_options -DCMAKE_C_COMPILER=${_c_compiler})
+      endif()
+      if(TSE3GNC_SANITIZE)
+        list(APPEND _c_example_options "-DCMAKE_C_FLAGS=${_flags}")
+      endif()
+      add_test(NAME embed.c_example
+               COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cpp/examples/c
+                       ${CMAKE_BINARY_DIR}/c_example --build-generator ${CMAKE_GENERATOR}
+                       --build-options ${_c_example_options}
+                       --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+      set_tests_properties(embed.c_example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+    endif()
   endif()
 endif()
 
@@ -147,6 +188,9 @@ if(TSE3GNC_INSTALL AND NOT SKBUILD)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY cpp/include/tse3gnc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS tse3gnc EXPORT tse3gncTargets)
+  if(TARGET tse3gnc_c)
+    install(TARGETS tse3gnc_c EXPORT tse3gncTargets)
+  endif()
   install(EXPORT tse3gncTargets NAMESPACE tse3gnc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
   configure_package_config_file(cmake/tse3gncConfig.cmake.in ${CMAKE_BINARY_DIR}/tse3gncConfig.cmake
                                 INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
