@@ -67,6 +67,19 @@ inline constexpr double exp_series = 1e-4;  ///< sin(t)/t, (1-cos t)/t^2: no can
 inline constexpr double jac_series = 0.5;   ///< (t - sin t)/t^3 and the SE(3) Q coefficients
 inline constexpr double jacinv_series = 0.5;  ///< (1 - (t/2)cot(t/2))/t^2
 inline constexpr double log_series = 1e-8;    ///< atan2(n, w)/n in the quaternion log
+
+/// The switch points per scalar type (issue 17). In float the closed forms of the Jacobian coefficients
+/// lose ~eps_f/t^2 to cancellation (c3 errs 4e-4 relative at t = 0.5) while the 12-term series in float stays
+/// at ~1e-7 up to t = 3.5 (the 1/t^2 coefficient up to 2.8, its radius being 2 pi): float switches there.
+/// Measured in tests/cpp/test_float.cpp and docs/embedded.md.
+template <class S>
+struct series_switch {
+  static constexpr double exp = exp_series, jac = jac_series, jacinv = jacinv_series, log = log_series;
+};
+template <>
+struct series_switch<float> {
+  static constexpr double exp = exp_series, jac = 3.5, jacinv = 2.8, log = log_series;
+};
 }  // namespace tol
 
 }  // namespace tse3gnc

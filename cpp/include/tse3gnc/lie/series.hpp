@@ -75,7 +75,7 @@ inline void sinc_cosc(S t2, S& a, S& b) noexcept {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (t2 < static_cast<S>(tol::exp_series * tol::exp_series)) {
+  if (t2 < static_cast<S>(tol::series_switch<S>::exp * tol::series_switch<S>::exp)) {
     a = horner(t2, kSinc.c);
     b = horner(t2, kCosc.c);
   } else {
@@ -91,21 +91,21 @@ inline void sinc_cosc(S t2, S& a, S& b) noexcept {
 /// (t - sin t)/t^3.
 template <class S>
 inline S coeff_c1(S t2, S a) noexcept {
-  if (t2 < static_cast<S>(tol::jac_series * tol::jac_series)) return horner(t2, kC1.c);
+  if (t2 < static_cast<S>(tol::series_switch<S>::jac * tol::series_switch<S>::jac)) return horner(t2, kC1.c);
   return (1 - a) / t2;
 }
 
 /// (t^2 + 2 cos t - 2)/(2 t^4) = (1/2 - (1 - cos t)/t^2) / t^2.
 template <class S>
 inline S coeff_c2(S t2, S b) noexcept {
-  if (t2 < static_cast<S>(tol::jac_series * tol::jac_series)) return horner(t2, kC2.c);
+  if (t2 < static_cast<S>(tol::series_switch<S>::jac * tol::series_switch<S>::jac)) return horner(t2, kC2.c);
   return (S(0.5) - b) / t2;
 }
 
 /// (2t - 3 sin t + t cos t)/(2 t^5) = (3 c1 - b) / (2 t^2).
 template <class S>
 inline S coeff_c3(S t2, S b, S c1) noexcept {
-  if (t2 < static_cast<S>(tol::jac_series * tol::jac_series)) return horner(t2, kC3.c);
+  if (t2 < static_cast<S>(tol::series_switch<S>::jac * tol::series_switch<S>::jac)) return horner(t2, kC3.c);
   return (3 * c1 - b) / (2 * t2);
 }
 
@@ -115,7 +115,8 @@ inline S coeff_dinv(S t2) noexcept {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  if (t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)) return horner(t2, kDinv);
+  if (t2 < static_cast<S>(tol::series_switch<S>::jacinv * tol::series_switch<S>::jacinv))
+    return horner(t2, kDinv);
   const S t = sqrt(t2);
   const S h = t / 2;
   return (1 - h * cos(h) / sin(h)) / t2;

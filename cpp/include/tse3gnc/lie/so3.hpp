@@ -89,7 +89,7 @@ inline void log_parts(const Mat3<S>& R, Vec3<S>& v, S& s, S& e) noexcept {
   v = sign * q.template tail<3>();
   const S n2 = v.squaredNorm();
   const S w2 = w * w;
-  if (n2 < static_cast<S>(tol::log_series * tol::log_series) * w2) {
+  if (n2 < static_cast<S>(tol::series_switch<S>::log * tol::series_switch<S>::log) * w2) {
     // atan2(n, w)/n = (1/w)(1 - x^2/3 + ...), x = n/w < 1e-8: the next term is below 1e-32.
     s = (S(2) / w) * (1 - n2 / (3 * w2));
     if (kSe3) e = lie_detail::horner(s * s * n2, lie_detail::kDinv) * (s * s);
@@ -101,7 +101,7 @@ inline void log_parts(const Mat3<S>& R, Vec3<S>& v, S& s, S& e) noexcept {
   s = 2 * h * inv_n;
   if (kSe3) {
     const S t2 = 4 * h * h;
-    e = t2 < static_cast<S>(tol::jacinv_series * tol::jacinv_series)
+    e = t2 < static_cast<S>(tol::series_switch<S>::jacinv * tol::series_switch<S>::jacinv)
             ? lie_detail::horner(t2, lie_detail::kDinv) * (s * s)
             : (1 - h * w * inv_n) * (inv_n * inv_n);
   }
