@@ -10,7 +10,7 @@ SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev
 
 .PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
-.PHONY: fuzz cross
+.PHONY: fuzz cross bench-embedded
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
@@ -79,6 +79,42 @@ fuzz: sysdeps
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	cd $(FUZZ_BUILD) && ctest --output-on-failure -R '^fuzz[.]'
 
+# ARM (issue 17): cross-compile a subset of the C++ suite (CROSS_TESTS, a regex on the test names) for
+# CROSS_TRIPLE (aarch64-linux-gnu; arm-linux-gnueabihf for 32-bit) with Debian's g++ cross compiler, gtest
+# built from /usr/src/googletest for the target, and run it under qemu-user (TSE3GNC_TEST_SCALE=CROSS_SCALE);
+# then the Bennu closed loop (tests/cross/closed_loop_dump.cpp) on x86-64 and on the target, compared bit for
+# bit, with the compilers' default floating-point contraction and with -ffp-contract=off.
+CROSS_TRIPLE ?= aarch64-linux-gnu
+CROSS_TESTS ?= ^test_(so3|se3|lie_accuracy|parsers|no_exceptions|closed_loop)$$
+CROSS_SCALE ?= 0.1
+CROSS_BUILD := build/cross-$(CROSS_TRIPLE)
+CROSS_QEMU = qemu-$(if $(findstring aarch64,$(CROSS_TRIPLE)),aarch64,arm)
+CROSS_CMAKE = -DCMAKE_TOOLCHAIN_FILE=$(CURDIR)/cmake/cross-toolchain.cmake -DTSE3GNC_CROSS_TRIPLE=$(CROSS_TRIPLE) \
+              -DCMAKE_BUILD_TYPE=Release
+CROSS_DUMP = -O2 -std=c++17 -Icpp/include -isystem /usr/include/eigen3 tests/cross/closed_loop_dump.cpp
+cross: sysdeps venv
+	@if ! command -v $(CROSS_TRIPLE)-g++ >/dev/null || ! command -v $(CROSS_QEMU) >/dev/null; then \
+	  echo "== installing g++-$(CROSS_TRIPLE) qemu-user"; export DEBIAN_FRONTEND=noninteractive; \
+	  apt-get update -qq && apt-get install -y -qq g++-$(CROSS_TRIPLE) qemu-user; fi
+	cmake -S /usr/src/googletest -B $(CROSS_BUILD)/gtest $(CROSS_CMAKE) -DBUILD_GMOCK=OFF \
+	      -DCMAKE_INSTALL_PREFIX=$(CURDIR)/$(CROSS_BUILD)/prefix >/dev/null
+	nice cmake --build $(CROSS_BUILD)/gtest -j $(JOBS) && cmake --install $(CROSS_BUILD)/gtest >/dev/null
+	cmake -S . -B $(CROSS_BUILD)/suite $(CROSS_CMAKE) -DGTest_DIR=$(CURDIR)/$(CROSS_BUILD)/prefix/lib/cmake/GTest \
+	      -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF -DTSE3GNC_INSTALL=OFF -DTSE3GNC_BUILD_C=OFF \
+	      -DTSE3GNC_TEST_FILTER='$(CROSS_TESTS)' >/dev/null
+	nice cmake --build $(CROSS_BUILD)/suite -j $(JOBS)
+	cd $(CROSS_BUILD)/suite && TSE3GNC_TEST_SCALE=$(CROSS_SCALE) ctest --output-on-failure -j $(JOBS)
+	@echo "== closed loop, x86-64 vs $(CROSS_TRIPLE) (qemu)"
+	for fp in default off; do \
+	  f=$$([ $$fp = off ] && echo -ffp-contract=off); \
+	  nice g++ $(CROSS_DUMP) $$f -o $(CROSS_BUILD)/dump-host-$$fp && \
+	  nice $(CROSS_TRIPLE)-g++ $(CROSS_DUMP) $$f -static -o $(CROSS_BUILD)/dump-target-$$fp && \
+	  $(CROSS_BUILD)/dump-host-$$fp $(CROSS_BUILD)/host-$$fp.bin && \
+	  $(CROSS_QEMU) $(CROSS_BUILD)/dump-target-$$fp $(CROSS_BUILD)/target-$$fp.bin && \
+	  $(VPY) tests/cross/compare.py $(CROSS_BUILD)/host-$$fp.bin $(CROSS_BUILD)/target-$$fp.bin "fp-contract $$fp" \
+	  || exit 1; \
+	done
+
 py-test: py
 	$(VENV)/bin/pytest -q tests/python
 
@@ -99,6 +135,25 @@ demo: py
 
 bench: bench-cpp py
 	$(VPY) cpp/bench/run_benchmarks.py --build $(BENCH_BUILD) --out build/bench
+	$(MAKE) --no-print-directory bench-embedded
+
+# Embedded resources (issue 17, docs/embedded.md): the stack frame of each step function (-fstack-usage,
+# GCC -O2, no -march), the code size of the C library tse3gnc::c, and step-time distributions over EMB_STEPS
+# steps in double and float (cpp/bench/embedded_steps.cpp), with the load average.
+EMB_BUILD := build/bench-embedded
+EMB_STEPS ?= 100000
+bench-embedded: sysdeps
+	mkdir -p $(EMB_BUILD)
+	nice g++ -O2 -std=c++17 -fstack-usage -Icpp/include -isystem /usr/include/eigen3 -c cpp/bench/embedded_steps.cpp \
+	    -o $(EMB_BUILD)/embedded_steps.o
+	g++ $(EMB_BUILD)/embedded_steps.o -o $(EMB_BUILD)/embedded_steps
+	@echo "== stack frames of the step functions (bytes; -fstack-usage, GCC -O2)"
+	@grep -E ':step_' $(EMB_BUILD)/embedded_steps.su | sed -E 's/^.*:(step_[a-z0-9_]+)[[:space:]]+([0-9]+)[[:space:]]+(.*)$$/  \1 \2 \3/'
+	cmake -S . -B $(EMB_BUILD)/c -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=OFF -DTSE3GNC_BUILD_BENCH=OFF >/dev/null
+	nice cmake --build $(EMB_BUILD)/c --target tse3gnc_c -j $(JOBS) >/dev/null
+	@echo "== code size of the C library (libtse3gnc_c.a, GCC -O2 Release)"; size -t $(EMB_BUILD)/c/libtse3gnc_c.a | tail -1
+	@echo "== step times over $(EMB_STEPS) steps ($$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), load $$(cut -d' ' -f1-3 /proc/loadavg))"
+	$(EMB_BUILD)/embedded_steps $(EMB_STEPS)
 
 lint: sysdeps venv
 	clang-format --dry-run -Werror $$(git ls-files '*.hpp' '*.cpp')

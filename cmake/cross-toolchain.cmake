@@ -1,0 +1,22 @@
+# Cross-compilation toolchain for `make cross` (issue 17): TSE3GNC_CROSS_TRIPLE (aarch64-linux-gnu or
+# arm-linux-gnueabihf) selects Debian's g++-<triple>; tests run under qemu-user with the target's sysroot.
+set(CMAKE_SYSTEM_NAME Linux)
+if(NOT TSE3GNC_CROSS_TRIPLE)
+  set(TSE3GNC_CROSS_TRIPLE aarch64-linux-gnu)
+endif()
+string(REGEX MATCH "^[a-z0-9_]+" _cpu ${TSE3GNC_CROSS_TRIPLE})
+if(_cpu STREQUAL "arm")
+  set(CMAKE_SYSTEM_PROCESSOR arm)
+  set(_qemu qemu-arm)
+else()
+  set(CMAKE_SYSTEM_PROCESSOR ${_cpu})
+  set(_qemu qemu-${_cpu})
+endif()
+set(CMAKE_C_COMPILER ${TSE3GNC_CROSS_TRIPLE}-gcc)
+set(CMAKE_CXX_COMPILER ${TSE3GNC_CROSS_TRIPLE}-g++)
+set(CMAKE_CROSSCOMPILING_EMULATOR ${_qemu} -L /usr/${TSE3GNC_CROSS_TRIPLE})
+set(CMAKE_FIND_ROOT_PATH /usr/${TSE3GNC_CROSS_TRIPLE} ${TSE3GNC_CROSS_PREFIX})
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)  # Eigen (header-only) from the host
