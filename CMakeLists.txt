@@ -57,6 +57,19 @@ if(TSE3GNC_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 
+  # The filter model contract (filter/model_contract.hpp): a model missing a member must fail to compile
+  # with a message naming it (syntax-only compiles of tests/cpp/contract/*.cpp).
+  foreach(_case IN ITEMS missing_lift:lift missing_jacobian:ekf_transition)
+    string(REPLACE ":" ";" _pair ${_case})
+    list(GET _pair 0 _file)
+    list(GET _pair 1 _member)
+    add_test(NAME filter.contract.${_file}
+             COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
+                     -I${EIGEN3_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/contract/${_file}.cpp)
+    set_tests_properties(filter.contract.${_file} PROPERTIES PASS_REGULAR_EXPRESSION
+                                                             "filter model: missing `[^`]*${_member}")
+  endforeach()
+
   # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project (with
   # the same compiler; in a sanitized build, with the sanitizers too).
   if(TSE3GNC_INSTALL)

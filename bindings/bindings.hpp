@@ -6,8 +6,7 @@
 namespace tse3gnc {
 void bind_lie(pybind11::module_ m);       // bindings/lie.cpp
 void bind_dynamics(pybind11::module_ m);  // bindings/dynamics.cpp (gravity fields, wrench, integrators)
-void bind_filter(pybind11::module_ m);    // bindings/filter.cpp
-void bind_filter_baselines(pybind11::module_ m);  // bindings/filter_baselines.cpp (EKF; on filter)
+void bind_filter(pybind11::module_ m);    // bindings/filter.cpp (Ukf, Ekf, Iekf)
 void bind_control(pybind11::module_ m);           // bindings/control.cpp (controller and guidance)
 void bind_sim(pybind11::module_ m);               // bindings/sim.cpp
 void bind_gravity_hifi(

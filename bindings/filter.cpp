@@ -1,6 +1,8 @@
-// Bindings of the filter area: the UKF on TSE(3) (the paper's Eq. 34-50, corrected as in DESIGN.md 6), the
-// consistency statistics (NEES, chi-square quantiles and intervals) and the measurement models. Every
-// argument is validated here, with errors that name it; the filter steps themselves never throw.
+// Bindings of the filter area (docs/design.md section 6): the TSE(3) model, the three filters on it (Ukf,
+// Ekf, Iekf) with one constructor signature in the order of C++, (model, x0, P0, Q, R, options, t0), one
+// UpdateResult, the options types, the consistency statistics (NEES, chi-square quantiles and intervals) and
+// the measurement models. Every argument is validated here, with errors that name it; the filter steps
+// themselves never throw.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -13,6 +15,8 @@
 #include "filter_common.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/filter/consistency.hpp"
+#include "tse3gnc/filter/ekf.hpp"
+#include "tse3gnc/filter/iekf.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
 #include "tse3gnc/filter/ukf.hpp"
 
@@ -22,17 +26,12 @@ namespace {
 namespace py = pybind11;
 using namespace py_detail;
 using namespace filter_bind;
-using Filter = filter::Ukf<Model>;
+using Result = filter::UpdateResult<double, 12>;
+using UkfOptions = filter::UkfOptions<double>;
+using FilterOptions = filter::FilterOptions<double>;
 
-struct PyResult {
-  std::string status;
-  double nis;
-  Array residual;
-};
-
-Filter make_filter(py::handle body, py::handle field, double spin_rate, py::handle Q, py::handle R,
-                   py::handle x0, py::handle P0, const std::string& measurement, py::handle alpha,
-                   const std::string& method, int substeps, py::handle gate, py::handle bias, double t0) {
+Model make_model(py::handle body, py::handle field, double spin_rate, const std::string& measurement,
+                 const std::string& method, int substeps, py::handle bias) {
   Model m;
   m.body = to_body(body);
   m.field = to_field(field);
@@ -42,7 +41,19 @@ Filter make_filter(py::handle body, py::handle field, double spin_rate, py::hand
   if (substeps < 1) throw py::value_error("argument 'substeps' must be an integer >= 1");
   m.substeps = substeps;
   if (!bias.is_none()) m.bias = vec12(bias, "bias");
-  filter::UkfOptions<double> opt;
+  return m;
+}
+
+/// gate: None (off) or a positive NIS threshold.
+double to_gate(py::handle gate) {
+  if (gate.is_none()) return 0.0;
+  if (!py::isinstance<py::float_>(gate) && !py::isinstance<py::int_>(gate))
+    throw py::type_error("argument 'gate' must be None or a number (the NIS threshold)");
+  return positive(gate.cast<double>(), "gate");
+}
+
+UkfOptions make_ukf_options(py::handle alpha, py::handle gate) {
+  UkfOptions opt;
   Array a = to_array(alpha, "alpha");
   require_finite(a, "alpha");
   if (a.ndim() == 0 || (a.ndim() == 1 && a.shape(0) == 1)) {
@@ -58,97 +69,62 @@ Filter make_filter(py::handle body, py::handle field, double spin_rate, py::hand
   }
   for (double al : {opt.alpha_state, opt.alpha_noise, opt.alpha_measurement})
     if (!(al > 0 && al <= 1)) throw py::value_error("argument 'alpha' must lie in (0, 1]");
-  if (!gate.is_none()) {
-    if (!py::isinstance<py::float_>(gate) && !py::isinstance<py::int_>(gate))
-      throw py::type_error("argument 'gate' must be None or a number (the NIS threshold)");
-    opt.gate = positive(gate.cast<double>(), "gate");
-  }
-  const State<double> x = to_state(x0, "x0");
-  return Filter(m, x, cov12(P0, "P0"), cov12(Q, "Q"), cov12(R, "R"), opt, finite(t0, "t0"));
+  opt.gate = to_gate(gate);
+  return opt;
 }
 
-}  // namespace
+py::object gate_of(double g) { return g > 0 ? py::object(py::float_(g)) : py::object(py::none()); }
 
-void bind_filter(pybind11::module_ m) {
-  py::class_<PyResult>(m, "UpdateResult", "Result of Ukf.update: status, NIS and the innovation (Eq. 48-50).")
-      .def_readonly("status", &PyResult::status,
-                    "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
-                    "'rejected' or 'non_finite_input' (state and P unchanged)")
-      .def_readonly(
-          "nis", &PyResult::nis,
-          "normalized innovation squared r^T P_zz^-1 r (also when gated; NaN if rejected before it)")
-      .def_readonly("residual", &PyResult::residual, "innovation r = z (-) z_hat, shape (12,)")
-      .def_property_readonly("gated", [](const PyResult& r) { return r.status == "gated"; })
-      .def("__getitem__",
-           [](const PyResult& r, const std::string& k) -> py::object {
-             if (k == "status") return py::str(r.status);
-             if (k == "nis") return py::float_(r.nis);
-             if (k == "residual") return r.residual;
-             throw py::key_error(k);
-           })
-      .def("__repr__", [](const PyResult& r) {
-        return "UpdateResult(status='" + r.status + "', nis=" + std::to_string(r.nis) + ")";
-      });
-
-  py::class_<Filter>(m, "Ukf", R"doc(
-Unscented Kalman filter on TSE(3) (UKF-M; the paper's Eq. 34-50 with DESIGN.md 6's corrections).
-
-State x = (R, r, omega, v); its 12-dimensional error is ordered [Theta, rho, omega, v] as the retraction
-phi(x, xi) = (g exp(xi_g^), V + xi_V) (Eq. 35) with phi^-1 = [log(g_hat^-1 g); V - V_hat] (Eq. 36 corrected).
-Propagation: the dynamics' integrator (`method`, `substeps` equal substeps) with the control wrench u = [M; F]
-held, then process noise (g exp(eta_g^), V + eta_V), eta ~ N(0, Q) per filter step (Eq. 21, 32); the noise
-sigma points leave the state unperturbed (Eq. 40 counts P twice). Weights Eq. 34; the mean predicted
-measurement uses W_m (Eq. 47 corrected), P_zz's centre term W_c (Eq. 48).
-Measurements (12-vectors): 'pose' [rotation vector of R_m; r (N); omega; v] with the attitude residual
-log(R_pred^T R_m) formed on the group; 'se3_log' [log_SE3(g_m); V_m] (Eq. 25-27) with the residual
-log(exp(xi_pred)^-1 exp(xi_m)). Neither wraps at pi. `bias` (12,) is a constant measurement bias modelled in
-h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9999, 12)); None disables.
-`alpha`: one spread or (state, noise, measurement). Q, R, P0: (12, 12) SPD or (12,) variances.
-)doc")
-      .def(py::init(&make_filter), py::arg("body"), py::arg("field"), py::arg("spin_rate"), py::arg("Q"),
-           py::arg("R"), py::arg("x0"), py::arg("P0"), py::arg("measurement") = "pose",
-           py::arg("alpha") = 1e-3, py::arg("method") = "rkmk4", py::arg("substeps") = 1,
-           py::arg("gate") = py::none(), py::arg("bias") = py::none(), py::arg("t0") = 0.0)
+/// One binding for the three filters: the same constructor, methods and properties.
+template <class F>
+void bind_filter_class(py::module_& m, const char* name, const char* doc) {
+  using Opt = typename F::Options;
+  py::class_<F> c(m, name, doc);
+  c.def(py::init([](const Model& model, py::handle x0, py::handle P0, py::handle Q, py::handle R,
+                    py::handle options, double t0) {
+          Opt opt{};
+          if (!options.is_none()) {
+            try {
+              opt = py::cast<Opt>(options);
+            } catch (py::cast_error&) {
+              throw py::type_error(std::string("argument 'options' of ") + py::type_id<F>() + " must be " +
+                                   (std::is_same_v<Opt, UkfOptions> ? "a tse3gnc.filter.UkfOptions"
+                                                                    : "a tse3gnc.filter.FilterOptions") +
+                                   " or None");
+            }
+          }
+          return F(model, to_state(x0, "x0"), cov12(P0, "P0"), cov12(Q, "Q"), cov12(R, "R"), opt,
+                   finite(t0, "t0"));
+        }),
+        py::arg("model"), py::arg("x0"), py::arg("P0"), py::arg("Q"), py::arg("R"),
+        py::arg("options") = py::none(), py::arg("t0") = 0.0)
       .def(
           "predict",
-          [](Filter& f, py::handle u, double dt) {
+          [](F& f, py::handle u, double dt) {
             const Vec6<double> uc = vec6(u, "u");
             positive(dt, "dt");
             return std::string(to_string(f.predict(uc, dt)));
           },
           py::arg("u"), py::arg("dt"),
-          "Propagate by dt with the control wrench u = [M; F] (in S) held (Eq. 37-45). Returns the status: "
-          "'ok', "
+          "Propagate by dt with the control wrench u = [M; F] (in S) held. Returns the status: 'ok', "
           "'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).")
       .def(
-          "update",
-          [](Filter& f, py::handle z) {
-            const Vec12 zz = vec12(z, "z");
-            const auto r = f.update(zz);
-            Array res({12});
-            Eigen::Map<Vec12>(res.mutable_data()) = r.residual;
-            return PyResult{to_string(r.status), r.nis, res};
-          },
-          py::arg("z"), "Measurement update with z of shape (12,) (Eq. 46-50). Returns an UpdateResult.")
-      .def_property_readonly("t", &Filter::time, "filter time (s), from t0 = 0 by default")
+          "update", [](F& f, py::handle z) { return f.update(vec12(z, "z")); }, py::arg("z"),
+          "Measurement update with z of shape (12,) (the model's measurement). Returns an UpdateResult.")
+      .def_property_readonly("t", &F::time, "filter time (s), from t0 = 0 by default")
       .def_property_readonly(
-          "state", [](const Filter& f) { return from_state(f.state()); }, "estimate (R, r, omega, v)")
+          "state", [](const F& f) { return from_state(f.state()); }, "estimate (R, r, omega, v)")
       .def_property_readonly(
-          "P", [](const Filter& f) { return from_mat12(f.covariance()); },
-          "covariance (12, 12) of the error [Theta, rho, omega, v]")
-      .def_property_readonly("measurement", [](const Filter& f) { return to_string(f.model().measurement); })
+          "P", [](const F& f) { return from_mat12(f.covariance()); },
+          "covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ukf, Ekf), "
+          "[Theta, rho, d_omega, nu] (Iekf)")
       .def_property_readonly(
-          "method",
-          [](const Filter& f) { return f.model().method == dynamics::Method::rkmk4 ? "rkmk4" : "lgvi"; })
-      .def_property_readonly("substeps", [](const Filter& f) { return f.model().substeps; })
-      .def_property_readonly("gate",
-                             [](const Filter& f) -> py::object {
-                               return f.options().gate > 0 ? py::object(py::float_(f.options().gate))
-                                                           : py::object(py::none());
-                             })
+          "model", [](const F& f) -> Model { return Model(f.model()); }, "the filter's Tse3Model (a copy)")
+      .def_property_readonly("options", [](const F& f) { return f.options(); })
+      .def_property_readonly("gate", [](const F& f) { return gate_of(f.options().gate); })
       .def(
           "measure",
-          [](const Filter& f, py::handle state) {
+          [](const F& f, py::handle state) {
             Array out({12});
             Eigen::Map<Vec12>(out.mutable_data()) = f.model().predict_measurement(to_state(state, "state"));
             return out;
@@ -157,10 +133,121 @@ h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9
           "h(x) of this filter's measurement model (with its bias) for a state (R, r, omega, v)")
       .def(
           "nees",
-          [](const Filter& f, py::handle true_state) {
+          [](const F& f, py::handle true_state) {
             return filter::nees(f.model(), to_state(true_state, "true_state"), f.state(), f.covariance());
           },
           py::arg("true_state"), "NEES of the current estimate against a true state (R, r, omega, v)");
+  if constexpr (!std::is_same_v<Opt, UkfOptions>) {
+    c.def(
+        "jacobians",
+        [](const F& f, py::handle u, double dt) {
+          const Vec6<double> uc = vec6(u, "u");
+          positive(dt, "dt");
+          Mat12 Fm, G;
+          Status ps = Status::ok;
+          const State<double> xp = f.model().propagate(f.state(), uc, Vec12::Zero(), f.time(), dt, ps);
+          if (ps != Status::ok || ekf_transition(f.model(), f.state(), xp, uc, f.time(), dt, Fm, G) != Status::ok)
+            throw py::value_error(
+                "the transition could not be evaluated (a stage lies inside the field's domain)");
+          return py::make_tuple(from_mat12(Fm), from_mat12(ekf_measurement_jacobian(f.model(), f.state())));
+        },
+        py::arg("u"), py::arg("dt"),
+        "(F, H) at the current estimate and time: the transition over dt with u held and the measurement "
+        "Jacobian, both (12, 12) in this filter's error coordinates.");
+  }
+}
+
+}  // namespace
+
+void bind_filter(pybind11::module_ m) {
+  py::class_<Model>(m, "Tse3Model", R"doc(
+The TSE(3) model shared by the three filters (filter/tse3_model.hpp): the body, the gravity field, the small
+body's spin rate, the measurement model ('pose' or 'se3_log', with an optional constant `bias` (12,) modelled
+in h: h(x) = h0(x) (+) bias), and the integrator of the propagation (`method` 'rkmk4' or 'lgvi' over
+`substeps` equal substeps, the control wrench held). The error is ordered [Theta, rho, omega, v] as the
+retraction phi(x, xi) = (g exp(xi_g^), V + xi_V), phi^-1 = [log(g_hat^-1 g); V - V_hat].
+)doc")
+      .def(py::init(&make_model), py::arg("body"), py::arg("field"), py::arg("spin_rate"),
+           py::arg("measurement") = "pose", py::arg("method") = "rkmk4", py::arg("substeps") = 1,
+           py::arg("bias") = py::none())
+      .def_property_readonly("measurement", [](const Model& mo) { return to_string(mo.measurement); })
+      .def_property_readonly(
+          "method", [](const Model& mo) { return mo.method == dynamics::Method::rkmk4 ? "rkmk4" : "lgvi"; })
+      .def_property_readonly("substeps", [](const Model& mo) { return mo.substeps; })
+      .def_property_readonly("spin_rate", [](const Model& mo) { return mo.spin_rate; })
+      .def_property_readonly("bias", [](const Model& mo) {
+        Array out({12});
+        Eigen::Map<Vec12>(out.mutable_data()) = mo.bias;
+        return out;
+      });
+
+  py::class_<FilterOptions>(m, "FilterOptions", "Options of Ekf and Iekf: the NIS gate (None: off).")
+      .def(py::init([](py::handle gate) {
+             FilterOptions o;
+             o.gate = to_gate(gate);
+             return o;
+           }),
+           py::arg("gate") = py::none())
+      .def_property_readonly("gate", [](const FilterOptions& o) { return gate_of(o.gate); });
+  py::class_<UkfOptions>(m, "UkfOptions",
+                         "Options of Ukf: the sigma spreads `alpha` (one, or state, noise, measurement) and the "
+                         "NIS gate (None: off).")
+      .def(py::init(&make_ukf_options), py::arg("alpha") = 1e-3, py::arg("gate") = py::none())
+      .def_property_readonly("gate", [](const UkfOptions& o) { return gate_of(o.gate); })
+      .def_property_readonly("alpha", [](const UkfOptions& o) {
+        return py::make_tuple(o.alpha_state, o.alpha_noise, o.alpha_measurement);
+      });
+
+  py::class_<Result>(m, "UpdateResult", "Result of a filter update: status, NIS (with its degrees of freedom) "
+                                        "and the innovation.")
+      .def_property_readonly(
+          "status", [](const Result& r) { return std::string(to_string(r.status)); },
+          "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
+          "'rejected' or 'non_finite_input' (state and P unchanged)")
+      .def_readonly("nis", &Result::nis,
+                    "normalized innovation squared r^T P_zz^-1 r (also when gated; NaN if it could not be "
+                    "evaluated)")
+      .def_readonly("dof", &Result::dof, "degrees of freedom of nis (12 for the full-state measurement)")
+      .def_readonly("gated_groups", &Result::gated_groups, "groups rejected by their own gate")
+      .def_property_readonly(
+          "residual",
+          [](const Result& r) {
+            Array res({12});
+            Eigen::Map<Vec12>(res.mutable_data()) = r.residual;
+            return res;
+          },
+          "innovation r = z (-) z_hat, shape (12,)")
+      .def_property_readonly("gated", [](const Result& r) { return r.status == Status::gated; })
+      .def("__getitem__",
+           [](const Result& r, const std::string& k) -> py::object {
+             if (k == "status") return py::str(to_string(r.status));
+             if (k == "nis") return py::float_(r.nis);
+             if (k == "dof") return py::int_(r.dof);
+             if (k == "residual") return py::module_::import("numpy").attr("array")(py::cast(r).attr("residual"));
+             throw py::key_error(k);
+           })
+      .def("__repr__", [](const Result& r) {
+        return std::string("UpdateResult(status='") + to_string(r.status) + "', nis=" + std::to_string(r.nis) +
+               ", dof=" + std::to_string(r.dof) + ")";
+      });
+
+  bind_filter_class<filter::Ukf<Model>>(m, "Ukf", R"doc(
+Unscented Kalman filter on TSE(3) (UKF-M; the paper's Eq. 34-50 with docs/design.md section 6's corrections):
+Ukf(model, x0, P0, Q, R, options=UkfOptions(), t0=0.0). The noise sigma points leave the state unperturbed
+(Eq. 40 counts P twice); weights Eq. 34; the mean predicted measurement uses W_m (Eq. 47 corrected), P_zz's
+centre term W_c (Eq. 48). Q, R, P0: (12, 12) SPD or (12,) variances.
+)doc");
+  bind_filter_class<filter::Ekf<Model>>(m, "Ekf", R"doc(
+Lie-group extended Kalman filter on TSE(3): Ekf(model, x0, P0, Q, R, options=FilterOptions(), t0=0.0). Same
+error coordinates as Ukf; P+ = F P F^T + Q with the analytic transition F (RK4 on the error dynamics along the
+RKMK4 stages, gravity gradient included); update with the analytic H and the Joseph-form covariance.
+)doc");
+  bind_filter_class<filter::Iekf<Model>>(m, "Iekf", R"doc(
+Invariant extended Kalman filter (filter/iekf.hpp): Iekf(model, x0, P0, Q, R, options=FilterOptions(),
+t0=0.0). The error is the left-invariant error of the extended pose X = (R, r, u), u = R v, with the angular
+velocity Euclidean: xi = [Theta, rho, d_omega, nu]; P and nees are in these coordinates. The pose
+measurement's position residual is rotated into the predicted body frame (a left-invariant observation).
+)doc");
 
   m.def(
       "nees",

@@ -1,4 +1,4 @@
-// Argument conversion shared by the filter bindings (filter.cpp: Ukf; filter_baselines.cpp: Ekf): fields,
+// Argument conversion of the filter bindings (filter.cpp) and of the bindings that use the filter model: fields,
 // bodies, covariances, states, measurement and method names, each validated with errors naming the argument.
 #pragma once
 

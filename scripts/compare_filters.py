@@ -42,7 +42,7 @@ import numpy as np
 from scipy.linalg import expm
 from scipy.spatial.transform import Rotation
 
-from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
+from tse3gnc import dynamics, filter, gravity, lie
 
 MU = 5.2
 SPIN = 2 * np.pi / (4.296 * 3600)
@@ -51,10 +51,10 @@ DT = 0.1
 # central-difference linearization, which the EKF's analytic Jacobians reproduce. alpha = 1 spreads them to
 # sqrt(12) sigma and sees the nonlinearity at that scale.
 FILTERS = {
-    "UKF (alpha 1e-3)": lambda *a: filter.Ukf(*a, alpha=1e-3),
-    "UKF (alpha 1)": lambda *a: filter.Ukf(*a, alpha=1.0),
-    "EKF": filter_baselines.Ekf,
-    "IEKF": filter_baselines.Iekf,
+    "UKF (alpha 1e-3)": lambda m, *a: filter.Ukf(m, *a, options=filter.UkfOptions(alpha=1e-3)),
+    "UKF (alpha 1)": lambda m, *a: filter.Ukf(m, *a, options=filter.UkfOptions(alpha=1.0)),
+    "EKF": filter.Ekf,
+    "IEKF": filter.Iekf,
 }
 
 
@@ -147,7 +147,8 @@ def run_case(
     for k in range(runs):
         d0 = Lp * rng.normal(size=12)
         xt = se23_retract(xh0, d0) if invariant_draw else retract(xh0, d0)
-        fs = {n: cls(body, field, SPIN, case["Q"], case["R"], xh0, P0[n]) for n, cls in FILTERS.items()}
+        model = filter.Tse3Model(body, field, SPIN)
+        fs = {n: cls(model, xh0, P0[n], case["Q"], case["R"]) for n, cls in FILTERS.items()}
         for i in range(steps):
             tr = dynamics.propagate(body, field, SPIN, *xt, DT, 1, method="rkmk4", substeps=4, t0=i * DT)
             xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))

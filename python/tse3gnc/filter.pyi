@@ -6,35 +6,56 @@ from numpy.typing import ArrayLike, NDArray
 State = tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike]
 StateOut = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
 
+class Tse3Model:
+    def __init__(
+        self,
+        body: Any,
+        field: Any,
+        spin_rate: float,
+        measurement: str = "pose",
+        method: str = "rkmk4",
+        substeps: int = 1,
+        bias: ArrayLike | None = None,
+    ) -> None: ...
+    @property
+    def measurement(self) -> str: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def spin_rate(self) -> float: ...
+    @property
+    def bias(self) -> NDArray[np.float64]: ...
+
+class FilterOptions:
+    def __init__(self, gate: float | None = None) -> None: ...
+    @property
+    def gate(self) -> float | None: ...
+
+class UkfOptions:
+    def __init__(self, alpha: float | ArrayLike = 1e-3, gate: float | None = None) -> None: ...
+    @property
+    def gate(self) -> float | None: ...
+    @property
+    def alpha(self) -> tuple[float, float, float]: ...
+
 class UpdateResult:
     @property
     def status(self) -> str: ...
     @property
     def nis(self) -> float: ...
     @property
+    def dof(self) -> int: ...
+    @property
+    def gated_groups(self) -> int: ...
+    @property
     def residual(self) -> NDArray[np.float64]: ...
     @property
     def gated(self) -> bool: ...
     def __getitem__(self, key: str) -> Any: ...
 
-class Ukf:
-    def __init__(
-        self,
-        body: Any,
-        field: Any,
-        spin_rate: float,
-        Q: ArrayLike,
-        R: ArrayLike,
-        x0: State,
-        P0: ArrayLike,
-        measurement: str = "pose",
-        alpha: float | ArrayLike = 1e-3,
-        method: str = "rkmk4",
-        substeps: int = 1,
-        gate: float | None = None,
-        bias: ArrayLike | None = None,
-        t0: float = 0.0,
-    ) -> None: ...
+class _Filter:
     def predict(self, u: ArrayLike, dt: float) -> str: ...
     def update(self, z: ArrayLike) -> UpdateResult: ...
     def measure(self, state: State) -> NDArray[np.float64]: ...
@@ -46,13 +67,40 @@ class Ukf:
     @property
     def P(self) -> NDArray[np.float64]: ...
     @property
-    def measurement(self) -> str: ...
-    @property
-    def method(self) -> str: ...
-    @property
-    def substeps(self) -> int: ...
+    def model(self) -> Tse3Model: ...
     @property
     def gate(self) -> float | None: ...
+
+class Ukf(_Filter):
+    def __init__(
+        self,
+        model: Tse3Model,
+        x0: State,
+        P0: ArrayLike,
+        Q: ArrayLike,
+        R: ArrayLike,
+        options: UkfOptions | None = None,
+        t0: float = 0.0,
+    ) -> None: ...
+    @property
+    def options(self) -> UkfOptions: ...
+
+class Ekf(_Filter):
+    def __init__(
+        self,
+        model: Tse3Model,
+        x0: State,
+        P0: ArrayLike,
+        Q: ArrayLike,
+        R: ArrayLike,
+        options: FilterOptions | None = None,
+        t0: float = 0.0,
+    ) -> None: ...
+    @property
+    def options(self) -> FilterOptions: ...
+    def jacobians(self, u: ArrayLike, dt: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+class Iekf(Ekf): ...
 
 def nees(true_state: State, est_state: State, P: ArrayLike) -> float: ...
 def chi2_quantile(p: ArrayLike, dof: float) -> NDArray[np.float64]: ...

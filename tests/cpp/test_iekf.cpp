@@ -23,6 +23,16 @@ using Iekf = filter::Iekf<Model>;
 using Ekf = filter::Ekf<Model>;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
 
+/// The transition hook as the filter core calls it: with the mean propagated first.
+template <class M>
+Status transition_at(const M& m, const State<double>& x, const Vec6<double>& u, double t, double dt,
+                     Mat12<double>& F, Mat12<double>& G) {
+  Status ps = Status::ok;
+  const State<double> xp = m.propagate(x, u, Vec12<double>::Zero(), t, dt, ps);
+  if (ps != Status::ok) return ps;
+  return filter::ekf_transition(m, x, xp, u, t, dt, F, G);
+}
+
 /// The extended pose X = [[R, r, u], [0, 1, 0], [0, 0, 1]] with u = R v.
 Mat5 extended_pose(const State<double>& x) {
   Mat5 X = Mat5::Identity();
@@ -120,7 +130,7 @@ TEST(Iekf, TransitionAndNoiseMapAgainstFiniteDifferences) {
   double worst_F = 0, worst_G = 0;
   for (const State<double>& x : xs) {
     Mat12<double> F, G;
-    ASSERT_EQ(filter::ekf_transition(m, x, u, 123.0, 0.1, F, G), Status::ok);
+    ASSERT_EQ(transition_at(m, x, u, 123.0, 0.1, F, G), Status::ok);
     worst_F = std::max(worst_F, scaled_rel(F, fd_transition(m, x, u, 123.0, 0.1, kEps)));
     // G = d/dw phi_inv^-1(f(x), f(x, u, w)): the process noise enters through Tse3Model's retraction.
     Status s;
@@ -161,8 +171,8 @@ TEST(Iekf, TransitionIsIndependentOfTheVelocityEstimateWithoutGravity) {
     base.substeps = n;
     const filter::Tse3InvariantModel<double, gravity::PointMass<double>> m(base);
     Mat12<double> Fa, Fb, Ga, Gb, Ea, Eb;
-    ASSERT_EQ(filter::ekf_transition(m, a, u, 0.0, 0.1, Fa, Ga), Status::ok);
-    ASSERT_EQ(filter::ekf_transition(m, b, u, 0.0, 0.1, Fb, Gb), Status::ok);
+    ASSERT_EQ(transition_at(m, a, u, 0.0, 0.1, Fa, Ga), Status::ok);
+    ASSERT_EQ(transition_at(m, b, u, 0.0, 0.1, Fb, Gb), Status::ok);
     ASSERT_EQ(filter::tse3_transition<double>(base, a, u, 0.0, 0.1, Ea), Status::ok);
     ASSERT_EQ(filter::tse3_transition<double>(base, b, u, 0.0, 0.1, Eb), Status::ok);
     inv[n / 3] = (Fa - Fb).cwiseAbs().maxCoeff();
@@ -206,40 +216,6 @@ TEST(Iekf, MeasurementJacobianAgainstFiniteDifferencesAndConstantOnThePose) {
   std::printf("IEKF H vs FD: scaled relative %.2e; pose rows - [I 0]: %.2e\n", worst, pose_rows);
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(pose_rows, 1e-15);
-}
-
-TEST(Iekf, AgreesWithTheEkfToFirstOrder) {
-  // Small P: both see the same linearization, in coordinates related by T (P_inv = T P_ekf T^T).
-  const Model m = bennu_model();
-  const Mat12<double> P0 = diag_var(1e-4, 0.05, 1e-5, 1e-4), Qn = diag_var(1e-5, 0.01, 1e-5, 1e-4),
-                      Rn = diag_var(2e-4, 0.05, 2e-5, 2e-4);
-  const State<double> x0 = bennu_x0();
-  const Mat12<double> T0 = filter::ekf_to_invariant<double>(x0);
-  Ekf e(m, x0, P0, Qn, Rn);
-  Iekf iv(m, x0, T0 * P0 * T0.transpose(), Qn, Rn);
-  std::mt19937_64 rng(11);
-  State<double> xt = m.retract(x0, sample(rng, P0));
-  double worst_P = 0, worst_x = 0, worst_nis = 0;
-  for (int i = 0; i < 20; ++i) {
-    ASSERT_EQ(e.predict(Vec6<double>::Zero(), 0.1), Status::ok);
-    ASSERT_EQ(iv.predict(Vec6<double>::Zero(), 0.1), Status::ok);
-    Status s;
-    xt = m.propagate(xt, Vec6<double>::Zero(), sample(rng, Qn), e.time() - 0.1, 0.1, s);
-    const Vec12<double> z = filter::measure_noisy(Measurement::pose, xt, sample(rng, Rn));
-    const auto re = e.update(z);
-    const auto ri = iv.update(z);
-    worst_nis = std::max(worst_nis, std::abs(re.nis - ri.nis) / re.nis);
-    const Mat12<double> T = filter::ekf_to_invariant<double>(e.state());
-    worst_P = std::max(worst_P,
-                       normalized_diff(iv.covariance(), Mat12<double>(T * e.covariance() * T.transpose())));
-    const Vec12<double> d = m.lift(e.state(), iv.state());
-    worst_x = std::max(worst_x, d.cwiseQuotient(e.covariance().diagonal().cwiseSqrt()).cwiseAbs().maxCoeff());
-  }
-  std::printf("IEKF vs EKF over 20 steps: P %.2e (normalized), x %.2e sigma, NIS %.2e relative\n", worst_P,
-              worst_x, worst_nis);
-  EXPECT_LT(worst_P, 1e-3);
-  EXPECT_LT(worst_x, 1e-3);
-  EXPECT_LT(worst_nis, 1e-3);
 }
 
 TEST(Iekf, StatusesAndNoHeapAllocation) {

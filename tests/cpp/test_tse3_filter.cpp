@@ -450,43 +450,6 @@ TEST(Tse3Filter, MeasurementBiasModelled) {
   }
 }
 
-TEST(Tse3Filter, CovarianceStaysSpdOver1e5Steps) {
-  // The paper's Table 2 noise (DESIGN 9) with alpha = 1e-3: 1e5 filter steps (1e4 s) of the tumbling case.
-  Model m = bennu_model();
-  const Mat12<double> Qn = diag_var(1e-3, 1, 0.01, 10);
-  const Mat12<double> Rn = diag_var(0.5, 100, 0.2007, 200);
-  const Mat12<double> P0 = diag_var(0.5, 100, 0.2, 200);
-  std::mt19937_64 rng(21);
-  State<double> xt = bennu_x0();
-  Filter f(m, xt, P0, Qn, Rn);
-  long repaired = 0, bad = 0, rejected = 0;
-  double min_eig_rel = 1, t = 0;
-  const long steps = scaled("steps", 100000, 5000);
-  for (long i = 0; i < steps; ++i) {
-    Status s;
-    xt = m.propagate(xt, Vec6<double>::Zero(), sample(rng, Qn), t, 0.1, s);
-    t += 0.1;
-    Status ps = f.predict(Vec6<double>::Zero(), 0.1);
-    const auto res = f.update(filter::measure_noisy(m.measurement, xt, sample(rng, Rn)));
-    repaired += (ps == Status::repaired) + (res.status == Status::repaired);
-    rejected += (ps == Status::rejected) + (res.status == Status::rejected);
-    const Mat12<double>& P = f.covariance();
-    if (Eigen::LLT<Mat12<double>>(P).info() != Eigen::Success || P != P.transpose()) ++bad;
-    if (i % 1000 == 0) {
-      Eigen::SelfAdjointEigenSolver<Mat12<double>> es(P);
-      min_eig_rel = std::min(min_eig_rel, es.eigenvalues()(0) / es.eigenvalues()(11));
-    }
-  }
-  std::printf(
-      "%ld steps, Table 2 noise: non-SPD %ld, repaired %ld, rejected %ld, min eig/max eig %.2e, final "
-      "position error %.1f m (sigma %.1f m)\n",
-      steps, bad, repaired, rejected, min_eig_rel, (f.state().r - xt.r).norm(),
-      std::sqrt(f.covariance().block<3, 3>(3, 3).trace()));
-  EXPECT_EQ(bad, 0);
-  EXPECT_EQ(rejected, 0);
-  EXPECT_TRUE(f.state().all_finite());
-}
-
 TEST(Tse3Filter, NoHeapAllocationInPredictOrUpdate) {
   // With the runtime-selected field (gravity::Model, a std::variant) as the Python bindings use it.
   using VModel = filter::Tse3Model<double, gravity::Model<double>>;

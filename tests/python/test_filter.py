@@ -9,6 +9,8 @@ import pytest
 from scipy import stats
 from scipy.spatial.transform import Rotation
 
+from filter_helpers import build
+
 from tse3gnc import dynamics, filter, gravity, lie
 
 MU = 5.2
@@ -43,7 +45,7 @@ P0 = variances(0.05, 20.0, 0.02, 0.1)
 def make(**kw):
     args = dict(body=body(), field=bennu(), spin_rate=SPIN, Q=Q, R=RN, x0=x0(), P0=P0)
     args.update(kw)
-    return filter.Ukf(**args)
+    return build(filter.Ukf, **args)
 
 
 @pytest.mark.parametrize("method", ["rkmk4", "lgvi"])
@@ -68,7 +70,7 @@ def test_propagation_is_dynamics_propagate(method, substeps):
 
 def test_defaults_and_result():
     f = make()
-    assert (f.measurement, f.method, f.substeps, f.gate) == ("pose", "rkmk4", 1, None)
+    assert (f.model.measurement, f.model.method, f.model.substeps, f.gate) == ("pose", "rkmk4", 1, None)
     assert f.P.shape == (12, 12)
     np.testing.assert_allclose(np.diag(f.P), P0)
     f.predict(np.zeros(6), 0.1)

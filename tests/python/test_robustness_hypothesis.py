@@ -28,7 +28,6 @@ from hypothesis import strategies as st
 import tse3gnc.control as control
 import tse3gnc.dynamics as dynamics
 import tse3gnc.filter as tfilter
-import tse3gnc.filter_baselines as filter_baselines
 import tse3gnc.gravity as gravity
 import tse3gnc.lie as lie
 
@@ -614,6 +613,19 @@ def test_dynamics_propagate(x: Any, dt: Any, steps: int, method: str, wrench: An
 Q0 = np.repeat([1e-3, 1.0, 1e-2, 10.0], 3) ** 2
 R0 = np.repeat([0.5, 100.0, 0.2, 200.0], 3) ** 2
 X0 = (np.eye(3), np.array([1600.0, -1300.0, -1000.0]), np.array([2.0, 1.0, 1.7]), np.array([0.1, 0.0, 0.0]))
+def _filter_from_parts(cls: Any) -> Callable[..., Any]:
+    """cls(Tse3Model(body, field, spin_rate), x0, P0, Q, R, options) from the flat arguments the checks
+    name (alpha only for the UKF; every error names the flat argument)."""
+
+    def make(body: Any, field: Any, spin_rate: Any, Q: Any, R: Any, x0: Any, P0: Any, alpha: Any = 1e-3,
+             gate: Any = None) -> Any:
+        model = tfilter.Tse3Model(body, field, spin_rate)
+        opt = tfilter.UkfOptions(alpha, gate) if cls is tfilter.Ukf else tfilter.FilterOptions(gate)
+        return cls(model, x0, P0, Q, R, opt)
+
+    return make
+
+
 UKF_NAMES = [
     "Q",
     "R",
@@ -654,7 +666,7 @@ def _filter_ok(f: Any) -> None:
 def test_filter_construction(Q: Any, R: Any, P0: Any, alpha: Any, gate: Any, x0: Any) -> None:
     f = check(
         "filter.Ukf",
-        tfilter.Ukf,
+        _filter_from_parts(tfilter.Ukf),
         (BODY, GOOD_FIELDS[1], 4.06e-4, Q, R, x0, P0),
         UKF_NAMES,
         kwargs={"alpha": alpha, "gate": gate},
@@ -677,7 +689,7 @@ def test_filter_steps(cls: str, P0: Any, u: Any, dt: Any, z: Any, noise: Any) ->
     # A valid filter (the UKF, the EKF or the invariant EKF) fed bad steps: every call returns a status or
     # raises naming the argument, and the filter state stays finite, symmetric and positive definite
     # whatever happened.
-    make = getattr(tfilter, cls, None) or getattr(filter_baselines, cls)
+    make = _filter_from_parts(getattr(tfilter, cls))
     try:
         f = make(BODY, GOOD_FIELDS[1], 4.06e-4, Q0, R0, X0, P0, gate=42.6)
     except (ValueError, TypeError):

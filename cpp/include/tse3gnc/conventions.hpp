@@ -10,7 +10,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <cstdint>
+
+#include "tse3gnc/status.hpp"
 
 namespace tse3gnc {
 
@@ -24,40 +25,6 @@ template <class S>
 using Mat4 = Eigen::Matrix<S, 4, 4>;
 template <class S>
 using Mat6 = Eigen::Matrix<S, 6, 6>;
-
-/// Outcome of a step function: step functions never throw, they report (DESIGN section 6).
-enum class Status : std::uint8_t {
-  ok = 0,
-  repaired,          ///< a covariance was not positive definite and has been repaired
-  rejected,          ///< the step was rejected; the previous state is kept
-  non_finite_input,  ///< an input held NaN or Inf; the previous state is kept
-  gated,             ///< a measurement failed the chi-square gate and was not used
-  inside_body,       ///< a gravity field was evaluated inside its domain of validity
-  not_converged,     ///< an implicit solve hit its iteration bound
-  invalid_argument,  ///< a parameter is out of range (e.g. dt <= 0)
-};
-
-inline const char* to_string(Status s) noexcept {
-  switch (s) {
-    case Status::ok:
-      return "ok";
-    case Status::repaired:
-      return "repaired";
-    case Status::rejected:
-      return "rejected";
-    case Status::non_finite_input:
-      return "non_finite_input";
-    case Status::gated:
-      return "gated";
-    case Status::inside_body:
-      return "inside_body";
-    case Status::not_converged:
-      return "not_converged";
-    case Status::invalid_argument:
-      return "invalid_argument";
-  }
-  return "unknown";
-}
 
 namespace tol {
 // Small-angle switch points, one per coefficient family. Below the switch a Taylor series in theta^2 is

@@ -128,16 +128,13 @@ inline void apply_invariant_to_ekf_right(const Vec3<S>& v_hat, Eigen::Matrix<S, 
   A.template leftCols<3>().noalias() += cols_v * so3::hat<S>(v_hat);
 }
 
-/// F_inv = T(f(x)) F_ekf T(x)^-1 and G_inv = T(f(x)) (module header). Found by ADL from Ekf::predict; a
-/// better match than the Tse3Model overload. T's one off-diagonal block is applied directly (3 x 12 work).
+/// F_inv = T(x_pred) F_ekf T(x)^-1 and G_inv = T(x_pred) (module header), x_pred = f(x, u, 0) as the filter
+/// core propagated it. Found by ADL from Ekf; a better match than the Tse3Model overload. T's one off-diagonal block is applied directly (3 x 12 work).
 template <class S, class Field>
-inline Status ekf_transition(const Tse3InvariantModel<S, Field>& m, const State<S>& x, const Vec6<S>& u, S t,
-                             S dt, Mat12<S>& F, Mat12<S>& G) noexcept {
+inline Status ekf_transition(const Tse3InvariantModel<S, Field>& m, const State<S>& x, const State<S>& x_pred,
+                             const Vec6<S>& u, S t, S dt, Mat12<S>& F, Mat12<S>& G) noexcept {
   const Status st = tse3_transition<S, Field>(m, x, u, t, dt, F);
   if (st != Status::ok) return st;
-  Status ps = Status::ok;
-  const State<S> x_pred = m.propagate(x, u, Vec12<S>::Zero(), t, dt, ps);
-  if (ps != Status::ok) return ps;
   G = ekf_to_invariant<S>(x_pred);
   apply_ekf_to_invariant_left<S, 12>(x_pred.v, F);
   apply_invariant_to_ekf_right<S, 12>(x.v, F);

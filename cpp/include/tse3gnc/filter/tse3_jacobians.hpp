@@ -196,8 +196,8 @@ inline Mat12<S> tse3_measurement_jacobian(const Tse3Model<S, Field>& m, const St
 
 /// The EKF's hooks for the TSE(3) model (found by argument-dependent lookup from filter/ekf.hpp).
 template <class S, class Field>
-inline Status ekf_transition(const Tse3Model<S, Field>& m, const State<S>& x, const Vec6<S>& u, S t, S dt,
-                             Mat12<S>& F, Mat12<S>& G) noexcept {
+inline Status ekf_transition(const Tse3Model<S, Field>& m, const State<S>& x, const State<S>& /*x_pred*/,
+                             const Vec6<S>& u, S t, S dt, Mat12<S>& F, Mat12<S>& G) noexcept {
   G.setIdentity();  // f(x, u, w) = phi(f(x, u, 0), w)
   return tse3_transition<S, Field>(m, x, u, t, dt, F);
 }

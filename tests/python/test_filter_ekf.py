@@ -1,4 +1,4 @@
-"""tse3gnc.filter_baselines: the Lie-group EKF and the invariant EKF from Python. Same interface and
+"""tse3gnc.filter.Ekf and Iekf: the Lie-group EKF and the invariant EKF from Python. Same interface and
 propagation as the Ukf, the Jacobians against central differences computed here with numpy (an
 independent lift/retraction), the EKF against the UKF when the problem is linear enough, argument
 validation, and a small Monte Carlo NEES check (the 100-run consistency tests run in C++,
@@ -12,7 +12,9 @@ import pytest
 from scipy.linalg import expm, logm
 from scipy.spatial.transform import Rotation
 
-from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
+from filter_helpers import build
+
+from tse3gnc import dynamics, filter, gravity, lie
 
 MU = 5.2
 SPIN = 2 * np.pi / (4.296 * 3600)
@@ -77,8 +79,8 @@ def lift(xh, x):
 
 
 def test_same_interface_and_propagation_as_ukf():
-    e = filter_baselines.Ekf(**args())
-    u = filter.Ukf(**args())
+    e = build(filter.Ekf, **args())
+    u = build(filter.Ukf, **args())
     assert (e.measurement, e.method, e.substeps, e.gate) == (u.measurement, u.method, u.substeps, u.gate)
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(5):
@@ -94,7 +96,7 @@ def test_same_interface_and_propagation_as_ukf():
 
 @pytest.mark.parametrize("measurement", ["pose", "se3_log"])
 def test_jacobians_against_central_differences(measurement):
-    f = filter_baselines.Ekf(**args(measurement=measurement, bias=np.linspace(-0.1, 0.1, 12)))
+    f = build(filter.Ekf, **args(measurement=measurement, bias=np.linspace(-0.1, 0.1, 12)))
     u = np.array([0.01, -0.02, 0.005, 0.3, -0.1, 0.2])
     F, H = f.jacobians(u, 0.1)
     x = tuple(np.asarray(c) for c in f.state)
@@ -130,8 +132,8 @@ def test_jacobians_against_central_differences(measurement):
 def test_matches_ukf_when_linear():
     small = dict(P0=variances(1e-4, 0.05, 1e-5, 1e-4), Q=variances(1e-5, 0.01, 1e-5, 1e-4))
     small["R"] = variances(2e-4, 0.05, 2e-5, 2e-4)
-    e = filter_baselines.Ekf(**args(**small))
-    u = filter.Ukf(**args(**small))
+    e = build(filter.Ekf, **args(**small))
+    u = build(filter.Ukf, **args(**small))
     rng = np.random.default_rng(3)
     for _ in range(10):
         e.predict(np.zeros(6), 0.1)
@@ -144,19 +146,19 @@ def test_matches_ukf_when_linear():
         np.testing.assert_allclose(lift(u.state, e.state) * np.sqrt(1 / np.diag(u.P)), 0, atol=1e-4)
 
 
-@pytest.mark.parametrize("cls", [filter_baselines.Ekf, filter_baselines.Iekf])
+@pytest.mark.parametrize("cls", [filter.Ekf, filter.Iekf])
 def test_argument_validation_names_the_argument(cls):
     with pytest.raises(ValueError, match="P0"):
-        cls(**args(P0=-P0))
+        build(cls, **args(P0=-P0))
     with pytest.raises(ValueError, match="measurement"):
-        cls(**args(measurement="gps"))
+        build(cls, **args(measurement="gps"))
     with pytest.raises(ValueError, match="substeps"):
-        cls(**args(substeps=0))
-    with pytest.raises(ValueError, match="alpha"):
-        cls(**args(alpha=2.0))
+        build(cls, **args(substeps=0))
+    with pytest.raises(TypeError, match="options"):  # the UKF's spreads: not an option of this filter
+        cls(filter.Tse3Model(body(), bennu(), SPIN), x0(), P0, Q, RN, filter.UkfOptions(alpha=0.5))
     with pytest.raises(TypeError, match="x0"):
-        cls(**args(x0=np.zeros(3)))
-    f = cls(**args(gate=30.0))
+        build(cls, **args(x0=np.zeros(3)))
+    f = build(cls, **args(gate=30.0))
     assert f.gate == 30.0
     with pytest.raises(ValueError, match="dt"):
         f.predict(np.zeros(6), -1.0)
@@ -178,7 +180,7 @@ def small_monte_carlo_nees(cls, draw, seed):
     Lq, Lr, Lp = (np.sqrt(c) for c in (Q, RN, P0))
     for _ in range(runs):
         xt = draw(x0(), Lp * rng.normal(size=12))
-        f = cls(**args())
+        f = build(cls, **args())
         for i in range(steps):
             tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
             xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
@@ -190,7 +192,7 @@ def small_monte_carlo_nees(cls, draw, seed):
 
 
 def test_small_monte_carlo_nees():
-    small_monte_carlo_nees(filter_baselines.Ekf, retract, 7)
+    small_monte_carlo_nees(filter.Ekf, retract, 7)
 
 
 def extended(x):
@@ -226,8 +228,8 @@ def ekf_to_invariant(v):
 
 def test_iekf_interface_state_and_propagation_match_the_ekf():
     T0 = ekf_to_invariant(x0()[3])
-    e = filter_baselines.Ekf(**args())
-    i = filter_baselines.Iekf(**args(P0=T0 @ np.diag(P0) @ T0.T))
+    e = build(filter.Ekf, **args())
+    i = build(filter.Iekf, **args(P0=T0 @ np.diag(P0) @ T0.T))
     assert (i.measurement, i.method, i.substeps, i.gate) == (e.measurement, e.method, e.substeps, e.gate)
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(3):
@@ -245,7 +247,7 @@ def test_iekf_interface_state_and_propagation_match_the_ekf():
 
 @pytest.mark.parametrize("measurement", ["pose", "se3_log"])
 def test_iekf_jacobians_against_central_differences(measurement):
-    f = filter_baselines.Iekf(**args(measurement=measurement))
+    f = build(filter.Iekf, **args(measurement=measurement))
     u = np.array([0.01, -0.02, 0.005, 0.3, -0.1, 0.2])
     F, H = f.jacobians(u, 0.1)
     x = tuple(np.asarray(c) for c in f.state)
@@ -283,4 +285,4 @@ def test_iekf_jacobians_against_central_differences(measurement):
 
 
 def test_iekf_small_monte_carlo_nees_in_its_own_coordinates():
-    small_monte_carlo_nees(filter_baselines.Iekf, se23_retract, 9)
+    small_monte_carlo_nees(filter.Iekf, se23_retract, 9)
