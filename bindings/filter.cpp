@@ -73,7 +73,9 @@ UkfOptions make_ukf_options(py::handle alpha, py::handle gate) {
   return opt;
 }
 
-py::object gate_of(double g) { return g > 0 ? py::object(py::float_(g)) : py::object(py::none()); }
+py::object gate_of(double g) {
+  return g > 0 ? py::object(py::float_(g)) : py::object(py::none());
+}
 
 /// One binding for the three filters: the same constructor, methods and properties.
 template <class F>
@@ -146,7 +148,8 @@ void bind_filter_class(py::module_& m, const char* name, const char* doc) {
           Mat12 Fm, G;
           Status ps = Status::ok;
           const State<double> xp = f.model().propagate(f.state(), uc, Vec12::Zero(), f.time(), dt, ps);
-          if (ps != Status::ok || ekf_transition(f.model(), f.state(), xp, uc, f.time(), dt, Fm, G) != Status::ok)
+          if (ps != Status::ok ||
+              ekf_transition(f.model(), f.state(), xp, uc, f.time(), dt, Fm, G) != Status::ok)
             throw py::value_error(
                 "the transition could not be evaluated (a stage lies inside the field's domain)");
           return py::make_tuple(from_mat12(Fm), from_mat12(ekf_measurement_jacobian(f.model(), f.state())));
@@ -189,17 +192,19 @@ retraction phi(x, xi) = (g exp(xi_g^), V + xi_V), phi^-1 = [log(g_hat^-1 g); V -
            }),
            py::arg("gate") = py::none())
       .def_property_readonly("gate", [](const FilterOptions& o) { return gate_of(o.gate); });
-  py::class_<UkfOptions>(m, "UkfOptions",
-                         "Options of Ukf: the sigma spreads `alpha` (one, or state, noise, measurement) and the "
-                         "NIS gate (None: off).")
+  py::class_<UkfOptions>(
+      m, "UkfOptions",
+      "Options of Ukf: the sigma spreads `alpha` (one, or state, noise, measurement) and the "
+      "NIS gate (None: off).")
       .def(py::init(&make_ukf_options), py::arg("alpha") = 1e-3, py::arg("gate") = py::none())
       .def_property_readonly("gate", [](const UkfOptions& o) { return gate_of(o.gate); })
       .def_property_readonly("alpha", [](const UkfOptions& o) {
         return py::make_tuple(o.alpha_state, o.alpha_noise, o.alpha_measurement);
       });
 
-  py::class_<Result>(m, "UpdateResult", "Result of a filter update: status, NIS (with its degrees of freedom) "
-                                        "and the innovation.")
+  py::class_<Result>(m, "UpdateResult",
+                     "Result of a filter update: status, NIS (with its degrees of freedom) "
+                     "and the innovation.")
       .def_property_readonly(
           "status", [](const Result& r) { return std::string(to_string(r.status)); },
           "'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), "
@@ -223,12 +228,13 @@ retraction phi(x, xi) = (g exp(xi_g^), V + xi_V), phi^-1 = [log(g_hat^-1 g); V -
              if (k == "status") return py::str(to_string(r.status));
              if (k == "nis") return py::float_(r.nis);
              if (k == "dof") return py::int_(r.dof);
-             if (k == "residual") return py::module_::import("numpy").attr("array")(py::cast(r).attr("residual"));
+             if (k == "residual")
+               return py::module_::import("numpy").attr("array")(py::cast(r).attr("residual"));
              throw py::key_error(k);
            })
       .def("__repr__", [](const Result& r) {
-        return std::string("UpdateResult(status='") + to_string(r.status) + "', nis=" + std::to_string(r.nis) +
-               ", dof=" + std::to_string(r.dof) + ")";
+        return std::string("UpdateResult(status='") + to_string(r.status) +
+               "', nis=" + std::to_string(r.nis) + ", dof=" + std::to_string(r.dof) + ")";
       });
 
   bind_filter_class<filter::Ukf<Model>>(m, "Ukf", R"doc(

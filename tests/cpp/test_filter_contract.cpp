@@ -171,7 +171,8 @@ TYPED_TEST(FilterContract, NoHeapAllocationOver1000Steps) {
   TypeParam f = this->make();
   PositionFixes<2> fixes;
   const Vec12<double> z = this->z_true();
-  const Eigen::Matrix<double, 6, 1> zf = (Eigen::Matrix<double, 6, 1>() << z.segment<3>(3), z.segment<3>(3)).finished();
+  const Eigen::Matrix<double, 6, 1> zf =
+      (Eigen::Matrix<double, 6, 1>() << z.segment<3>(3), z.segment<3>(3)).finished();
   const long before = tse3gnc_test::allocations();
   for (int k = 0; k < 1000; ++k) {
     f.predict(Vec6<double>::Zero(), 0.1);

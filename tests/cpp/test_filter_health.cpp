@@ -1,8 +1,8 @@
-// Numerical health of the UKF (issue 8, item 5): with alpha = 1e-3 the centre weight w_c0 is about -1e6, so
-// a covariance formed by the textbook sums loses ~6 digits to cancellation and can turn indefinite after many
-// steps. Two long runs check that the covariance stays exactly symmetric and positive definite (Cholesky
-// succeeds every step, no repair needed), that it equals an independent reference where one exists, and that
-// the estimate stays consistent (time-averaged NEES):
+// Numerical health of the UKF over long runs (docs/design.md section 6): with alpha = 1e-3 the centre weight
+// w_c0 is about -1e6, so a covariance formed by the textbook sums loses ~6 digits to cancellation and can
+// turn indefinite after many steps. Two long runs check that the covariance stays exactly symmetric and
+// positive definite (Cholesky succeeds every step, no repair needed), that it equals an independent reference
+// where one exists, and that the estimate stays consistent (time-averaged NEES):
 //  - 1e6 steps of a 6-state linear model (3-D constant velocity, acceleration noise through G, position
 //    measured) with the same Ukf template, checked step by step against the Kalman filter (Joseph form) in
 //    an ill-conditioned regime (accurate sensor, tiny process noise: cond(P) ~ 1e8);

@@ -17,7 +17,9 @@ struct NoJacobians {
     return x;
   }
   Eigen::Vector2d predict_measurement(const State& x) const noexcept { return x; }
-  Eigen::Vector2d residual(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const noexcept { return a - b; }
+  Eigen::Vector2d residual(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const noexcept {
+    return a - b;
+  }
 };
 }  // namespace user
 

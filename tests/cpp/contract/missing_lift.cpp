@@ -15,7 +15,9 @@ struct NoLift {
     return x;
   }
   Eigen::Vector2d predict_measurement(const State& x) const noexcept { return x; }
-  Eigen::Vector2d residual(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const noexcept { return a - b; }
+  Eigen::Vector2d residual(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const noexcept {
+    return a - b;
+  }
 };
 
 int main() {

@@ -25,6 +25,7 @@ class Ekf : public FilterCore<Ekf<Model>, Model, EkfOptions<typename Model::Scal
   static_assert(contract::check_linearized_model<Model>(), "see filter/model_contract.hpp");
 
  public:
+  using Core::N;
   using typename Core::Input;
   using typename Core::MatM;
   using typename Core::MatN;
@@ -33,7 +34,6 @@ class Ekf : public FilterCore<Ekf<Model>, Model, EkfOptions<typename Model::Scal
   using typename Core::Options;
   using typename Core::S;
   using typename Core::State;
-  using Core::N;
   static constexpr bool joseph = true;  ///< Joseph-form covariance update (filter_core.hpp)
 
   Ekf(const Model& model, const State& x0, const MatN& P0, const MatQ& Qn, const MatM& Rn,

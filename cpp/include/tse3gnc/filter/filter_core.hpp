@@ -42,11 +42,11 @@ namespace tse3gnc::filter {
 /// What a filter computes for one group of rows G of a measurement (filter_core.hpp).
 template <class S, int N, int G>
 struct Innovation {
-  Eigen::Matrix<S, G, 1> r;     ///< innovation z (-) z_hat
-  Eigen::Matrix<S, G, G> Pzz;   ///< innovation covariance, measurement noise included
-  Eigen::Matrix<S, N, G> Pxz;   ///< cross-covariance of the error and the innovation
-  Eigen::Matrix<S, G, N> H;     ///< Jacobian (joseph filters only)
-  Eigen::Matrix<S, G, G> Rz;    ///< measurement noise in the residual's coordinates (joseph filters only)
+  Eigen::Matrix<S, G, 1> r;    ///< innovation z (-) z_hat
+  Eigen::Matrix<S, G, G> Pzz;  ///< innovation covariance, measurement noise included
+  Eigen::Matrix<S, N, G> Pxz;  ///< cross-covariance of the error and the innovation
+  Eigen::Matrix<S, G, N> H;    ///< Jacobian (joseph filters only)
+  Eigen::Matrix<S, G, G> Rz;   ///< measurement noise in the residual's coordinates (joseph filters only)
 };
 
 template <class Derived, class ModelT, class OptionsT>

@@ -1,6 +1,6 @@
-// Invariant EKF on the TSE(3) model (issue 9): the EKF of ekf.hpp on a model whose error is the
-// left-invariant error of the extended pose group SE_2(3) (Barrau and Bonnabel), the angular velocity kept
-// Euclidean.
+// Invariant EKF on the TSE(3) model (docs/design.md section 6): the EKF of ekf.hpp on a model whose error is
+// the left-invariant error of the extended pose group SE_2(3) (Barrau and Bonnabel), the angular velocity
+// kept Euclidean.
 //
 // State. The same State (R, r, omega, v) as Tse3Model, read as the extended pose X = (R, r, u) with the
 // inertial velocity u = R v, and omega. Error xi = [Theta, rho, d_omega, nu] (DESIGN ordering: rotation,
@@ -129,7 +129,8 @@ inline void apply_invariant_to_ekf_right(const Vec3<S>& v_hat, Eigen::Matrix<S, 
 }
 
 /// F_inv = T(x_pred) F_ekf T(x)^-1 and G_inv = T(x_pred) (module header), x_pred = f(x, u, 0) as the filter
-/// core propagated it. Found by ADL from Ekf; a better match than the Tse3Model overload. T's one off-diagonal block is applied directly (3 x 12 work).
+/// core propagated it. Found by ADL from Ekf; a better match than the Tse3Model overload. T's one
+/// off-diagonal block is applied directly (3 x 12 work).
 template <class S, class Field>
 inline Status ekf_transition(const Tse3InvariantModel<S, Field>& m, const State<S>& x, const State<S>& x_pred,
                              const Vec6<S>& u, S t, S dt, Mat12<S>& F, Mat12<S>& G) noexcept {

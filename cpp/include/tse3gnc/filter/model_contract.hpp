@@ -45,10 +45,10 @@ namespace tse3gnc::filter::contract {
 template <class...>
 using void_t = void;
 
-#define TSE3GNC_DETECT(name, expr)                                   \
-  template <class T, class = void>                                   \
-  struct name : std::false_type {};                                  \
-  template <class T>                                                 \
+#define TSE3GNC_DETECT(name, expr)  \
+  template <class T, class = void>  \
+  struct name : std::false_type {}; \
+  template <class T>                \
   struct name<T, void_t<decltype(expr)>> : std::true_type {};
 
 TSE3GNC_DETECT(has_scalar, std::declval<typename T::Scalar>())
@@ -73,8 +73,9 @@ TSE3GNC_DETECT(has_residual, std::declval<const T&>().residual(
                                  std::declval<const Eigen::Matrix<typename T::Scalar, T::M, 1>&>()))
 TSE3GNC_DETECT(has_ekf_transition,
                ekf_transition(std::declval<const T&>(), std::declval<const typename T::State&>(),
-                              std::declval<const typename T::State&>(), std::declval<const typename T::Input&>(),
-                              std::declval<typename T::Scalar>(), std::declval<typename T::Scalar>(),
+                              std::declval<const typename T::State&>(),
+                              std::declval<const typename T::Input&>(), std::declval<typename T::Scalar>(),
+                              std::declval<typename T::Scalar>(),
                               std::declval<Eigen::Matrix<typename T::Scalar, T::N, T::N>&>(),
                               std::declval<Eigen::Matrix<typename T::Scalar, T::N, T::Q>&>()))
 TSE3GNC_DETECT(has_ekf_measurement_jacobian,
@@ -87,7 +88,8 @@ constexpr bool check_model() {
   static_assert(has_state<T>::value, "filter model: missing `using State`");
   static_assert(has_input<T>::value, "filter model: missing `using Input`");
   static_assert(has_dims<T>::value, "filter model: missing `static constexpr int N, Q, M`");
-  static_assert(has_retract<T>::value, "filter model: missing `State retract(const State&, const Vec<N>&) const`");
+  static_assert(has_retract<T>::value,
+                "filter model: missing `State retract(const State&, const Vec<N>&) const`");
   static_assert(has_lift<T>::value, "filter model: missing `Vec<N> lift(const State&, const State&) const`");
   static_assert(has_propagate<T>::value,
                 "filter model: missing `State propagate(const State&, const Input&, const Vec<Q>&, Scalar t, "
@@ -105,9 +107,10 @@ constexpr bool check_linearized_model() {
   static_assert(has_ekf_transition<T>::value,
                 "filter model: missing `Status ekf_transition(const Model&, const State& x, const State& "
                 "x_pred, const Input&, Scalar t, Scalar dt, Mat<N,N>& F, Mat<N,Q>& G)` (found by ADL)");
-  static_assert(has_ekf_measurement_jacobian<T>::value,
-                "filter model: missing `Mat<M,N> ekf_measurement_jacobian(const Model&, const State&)` (found "
-                "by ADL)");
+  static_assert(
+      has_ekf_measurement_jacobian<T>::value,
+      "filter model: missing `Mat<M,N> ekf_measurement_jacobian(const Model&, const State&)` (found "
+      "by ADL)");
   return true;
 }
 
@@ -115,16 +118,17 @@ constexpr bool check_linearized_model() {
 template <class T, class Mo>
 using MeasVec = Eigen::Matrix<typename Mo::Scalar, T::group, 1>;
 
-#define TSE3GNC_DETECT_MEAS(name, expr)                              \
-  template <class T, class Mo, class = void>                         \
-  struct name : std::false_type {};                                  \
-  template <class T, class Mo>                                       \
+#define TSE3GNC_DETECT_MEAS(name, expr)      \
+  template <class T, class Mo, class = void> \
+  struct name : std::false_type {};          \
+  template <class T, class Mo>               \
   struct name<T, Mo, void_t<decltype(expr)>> : std::true_type {};
 
 TSE3GNC_DETECT_MEAS(meas_has_dims, (std::integral_constant<int, T::M + T::group>{}))
 TSE3GNC_DETECT_MEAS(meas_has_active, bool(std::declval<const T&>().active(0)))
-TSE3GNC_DETECT_MEAS(meas_has_predict, std::declval<const T&>().predict(
-                                          std::declval<const Mo&>(), std::declval<const typename Mo::State&>(), 0))
+TSE3GNC_DETECT_MEAS(meas_has_predict,
+                    std::declval<const T&>().predict(std::declval<const Mo&>(),
+                                                     std::declval<const typename Mo::State&>(), 0))
 TSE3GNC_DETECT_MEAS(meas_has_residual,
                     std::declval<const T&>().residual(std::declval<const Mo&>(),
                                                       std::declval<const MeasVec<T, Mo>&>(),
@@ -132,8 +136,9 @@ TSE3GNC_DETECT_MEAS(meas_has_residual,
 TSE3GNC_DETECT_MEAS(meas_has_noise, std::declval<const T&>().noise(std::declval<const Mo&>(),
                                                                    std::declval<const MeasVec<T, Mo>&>(), 0))
 TSE3GNC_DETECT_MEAS(meas_has_group_gate, typename Mo::Scalar(std::declval<const T&>().group_gate()))
-TSE3GNC_DETECT_MEAS(meas_has_jacobian, std::declval<const T&>().jacobian(
-                                           std::declval<const Mo&>(), std::declval<const typename Mo::State&>(), 0))
+TSE3GNC_DETECT_MEAS(meas_has_jacobian,
+                    std::declval<const T&>().jacobian(std::declval<const Mo&>(),
+                                                      std::declval<const typename Mo::State&>(), 0))
 
 template <class T, class Mo>
 constexpr bool check_measurement() {

@@ -51,7 +51,7 @@ struct Tse3Model {
   RigidBody<S> body{};
   Field field{};
   S spin_rate = S(0);
-  /// Default by measurement (DESIGN 5, issue 4): on Bennu's tumbling state over 0.1 s one RK4 step errs by
+  /// Default chosen by measurement (docs/design.md section 5): on Bennu's tumbling state over 0.1 s one RK4 step errs by
   /// ~1e-6 rad, one LGVI step by ~4e-3 rad (above the process noise); the LGVI is for long truth runs.
   dynamics::Method method = dynamics::Method::rkmk4;
   int substeps = 1;
