@@ -203,7 +203,7 @@ TYPED_TEST(FilterContract, GroupsAreGatedOneByOneAndInactiveOnesIgnored) {
   EXPECT_EQ(res.gated_groups, 1);
   EXPECT_EQ(res.dof, 6);
   EXPECT_NE(g.state().r, r);
-  EXPECT_GT(res.residual.segment<3>(3).norm(), 800) << "a gated group's innovation is reported";
+  EXPECT_GT(res.residual.template segment<3>(3).norm(), 800) << "a gated group's innovation is reported";
   // The same with group 1 inactive (and NaN in its rows, which an inactive group may hold) gives the same.
   PositionFixes<3> two = fixes;
   two.on[1] = false;

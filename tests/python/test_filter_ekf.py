@@ -81,7 +81,12 @@ def lift(xh, x):
 def test_same_interface_and_propagation_as_ukf():
     e = build(filter.Ekf, **args())
     u = build(filter.Ukf, **args())
-    assert (e.measurement, e.method, e.substeps, e.gate) == (u.measurement, u.method, u.substeps, u.gate)
+    assert (e.model.measurement, e.model.method, e.model.substeps, e.gate) == (
+        u.model.measurement,
+        u.model.method,
+        u.model.substeps,
+        u.gate,
+    )
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(5):
         assert e.predict(wrench, 0.1) == u.predict(wrench, 0.1) == "ok"
@@ -230,7 +235,12 @@ def test_iekf_interface_state_and_propagation_match_the_ekf():
     T0 = ekf_to_invariant(x0()[3])
     e = build(filter.Ekf, **args())
     i = build(filter.Iekf, **args(P0=T0 @ np.diag(P0) @ T0.T))
-    assert (i.measurement, i.method, i.substeps, i.gate) == (e.measurement, e.method, e.substeps, e.gate)
+    assert (i.model.measurement, i.model.method, i.model.substeps, i.gate) == (
+        e.model.measurement,
+        e.model.method,
+        e.model.substeps,
+        e.gate,
+    )
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(3):
         assert i.predict(wrench, 0.1) == e.predict(wrench, 0.1) == "ok"
