@@ -12,4 +12,5 @@ void bind_control(pybind11::module_ m);           // bindings/control.cpp (contr
 void bind_sim(pybind11::module_ m);               // bindings/sim.cpp
 void bind_gravity_hifi(
     pybind11::module_ m);  // bindings/gravity_hifi.cpp (harmonics, polyhedron, SRP; on dynamics)
+void bind_sensors(pybind11::module_ m);  // bindings/sensors.cpp (camera, altimeter, star tracker, gyro)
 }  // namespace tse3gnc

@@ -12,4 +12,6 @@ PYBIND11_MODULE(_core, m) {
   tse3gnc::bind_filter_baselines(m.attr("filter").cast<pybind11::module_>());
   tse3gnc::bind_gravity_hifi(m.attr("dynamics").cast<pybind11::module_>());
   tse3gnc::bind_sim(m.def_submodule("sim", "Closed-loop simulation"));
+  tse3gnc::bind_sensors(
+      m.def_submodule("sensors", "Sensor models: camera, laser altimeter, star tracker, gyro"));
 }
