@@ -109,7 +109,25 @@ void run(const char* tag, const gravity::TriMesh& mesh) {
       },
       200);
   bench::report((std::string("camera_500_landmarks_") + tag).c_str(), ns_img * 1e-3, "us");
-  bench::report((std::string("camera_per_raycast_landmark_") + tag).c_str(), ns_img / std::max(rays, 1), "ns");
+  bench::report((std::string("camera_per_raycast_landmark_") + tag).c_str(), ns_img / std::max(rays, 1),
+                "ns");
+
+  // Worst case: every one of the 500 landmarks ray cast toward the camera (as if all passed the angle and
+  // image tests; those on the far side are hidden by the body, so their rays traverse it).
+  int hidden = 0;
+  const double ns_all = cpu_ns_per_call(
+      [&] {
+        hidden = 0;
+        for (int i = 0; i < map.size(); ++i) {
+          const Vec3<double> p = map.position[static_cast<size_t>(i)], to = w.c_B - p;
+          const double dist = to.norm();
+          hidden += shape.any_hit(p, Vec3<double>(to / dist), cam.occlusion_tol, dist);
+        }
+        bench::keep(hidden);
+      },
+      100);
+  std::printf("# %s: all 500 ray cast, %d hidden\n", tag, hidden);
+  bench::report((std::string("raycast_500_landmarks_") + tag).c_str(), ns_all * 1e-3, "us");
 
   // One altimeter ray, boresight at the centre from a few hover points.
   sensors::Altimeter<double> alt;
