@@ -11,4 +11,6 @@ PYBIND11_MODULE(_core, m) {
   tse3gnc::bind_control(m.def_submodule("control", "Geometric tracking control and guidance"));
   tse3gnc::bind_gravity_hifi(m.attr("dynamics").cast<pybind11::module_>());
   tse3gnc::bind_sim(m.def_submodule("sim", "Closed-loop simulation"));
+  tse3gnc::bind_sensors(
+      m.def_submodule("sensors", "Sensor models: camera, laser altimeter, star tracker, gyro"));
 }
