@@ -242,6 +242,19 @@ Eigen::VectorXd per_facet(py::handle obj, const char* name, py::ssize_t nf) {
   return v;
 }
 
+// A TriMesh as numpy arrays (vertices (V, 3) float64, faces (F, 3) int32).
+py::tuple mesh_arrays(const gravity::TriMesh& mesh) {
+  py::array_t<double> V({static_cast<py::ssize_t>(mesh.vertices.size()), py::ssize_t{3}});
+  py::array_t<int> F({static_cast<py::ssize_t>(mesh.faces.size()), py::ssize_t{3}});
+  auto v = V.mutable_unchecked<2>();
+  auto f = F.mutable_unchecked<2>();
+  for (size_t i = 0; i < mesh.vertices.size(); ++i)
+    for (int k = 0; k < 3; ++k) v(static_cast<py::ssize_t>(i), k) = mesh.vertices[i](k);
+  for (size_t i = 0; i < mesh.faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) f(static_cast<py::ssize_t>(i), k) = mesh.faces[i][static_cast<size_t>(k)];
+  return py::make_tuple(V, F);
+}
+
 }  // namespace
 
 void bind_gravity_hifi(py::module_ m) {
@@ -282,6 +295,32 @@ void bind_gravity_hifi(py::module_ m) {
       .def_property_readonly("r_ref", &SH::r_ref, "Reference radius [m].")
       .def_property_readonly("degree", &SH::degree, "Maximum degree N.");
   def_field_methods<decltype(sh), SH>(sh);
+
+  // ---- meshes as arrays: the reader the polyhedron field uses, and the ellipsoid mesh (for drawing the
+  // body: tse3gnc.view_data) -------------------------------------------------------------------------------
+  m.def(
+      "read_mesh",
+      [](const py::object& path_obj) {
+        const std::string path = fspath(path_obj, "path");
+        require_file(path);
+        return mesh_arrays(gravity::read_mesh(path));
+      },
+      py::arg("path"),
+      "Read an OBJ or ASCII PLY mesh as (vertices (V, 3) [file units], faces (F, 3) 0-based int32), without\n"
+      "the closedness checks of Polyhedron (a display mesh need not be a valid gravity mesh).");
+  m.def(
+      "ellipsoid_mesh",
+      [](double a, double b, double c, int level) {
+        py_detail::positive(a, "a");
+        py_detail::positive(b, "b");
+        py_detail::positive(c, "c");
+        if (level < 0 || level > 7)
+          throw py::value_error("argument 'level' must be in 0..7, got " + std::to_string(level));
+        return mesh_arrays(gravity::ellipsoid_mesh(a, b, c, level));
+      },
+      py::arg("a"), py::arg("b"), py::arg("c"), py::arg("level"),
+      "Icosphere mesh of the ellipsoid with semi-axes a, b, c (level k: 20 * 4^k faces) as (vertices, "
+      "faces).");
 
   // ---- polyhedron ---------------------------------------------------------------------------------------
   py::class_<Poly> poly(

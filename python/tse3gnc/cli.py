@@ -1,4 +1,5 @@
-"""Command line: ``tse3gnc run``, ``tse3gnc mc``, ``tse3gnc demo``, ``tse3gnc scenarios``."""
+"""Command line: ``tse3gnc run``, ``tse3gnc mc``, ``tse3gnc demo``, ``tse3gnc view``, ``tse3gnc plot``,
+``tse3gnc report``, ``tse3gnc scenarios``."""
 
 from __future__ import annotations
 
@@ -62,8 +63,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
     result = run(scenario, seed=args.seed, nav=args.nav, progress=not args.quiet, filter=args.filter)
     out = Path(args.out or f"results/{scenario.name}_{result.summary['nav']}")
     result.save(out, figures=not args.no_figures)
+    if args.view:
+        from .view_data import from_result
+        from .view_page import write_view
+
+        write_view(from_result(result), out / "view.html")
     print(summary_table([result.summary]))
-    print(f"\nwrote {out}/ (run.nc, summary.json{', figures' if not args.no_figures else ''})")
+    extra = (", figures" if not args.no_figures else "") + (", view.html" if args.view else "")
+    print(f"\nwrote {out}/ (run.nc, summary.json{extra})")
     return 0
 
 
@@ -88,6 +95,9 @@ def _cmd_mc(args: argparse.Namespace) -> int:
 def _cmd_demo(args: argparse.Namespace) -> int:
     from .run import run
     from .scenario import Scenario
+    from .view_data import from_result
+    from .view_index import write_index
+    from .view_page import write_view
 
     out = Path(args.out)
     cases = [
@@ -103,15 +113,82 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         print(f"== {name} (nav = {nav}, seed {args.seed}, {scenario.config['duration_s']:.0f} s)", flush=True)
         result = run(scenario, seed=args.seed, nav=nav, progress=not args.quiet)
         result.save(out / f"{name}_{nav}")
+        write_view(from_result(result), out / f"{name}_{nav}" / "view.html")
         summaries.append(result.summary)
     table = summary_table(summaries)
     (out / "summary.md").write_text("# tse3gnc demo: the paper's case studies, corrected\n\n" + table + "\n")
     (out / "summary.json").write_text(json.dumps(summaries, indent=2) + "\n")
+    write_index(
+        out,
+        [(f"{name}_{nav}", s) for (name, nav), s in zip(cases, summaries, strict=True)],
+        "tse3gnc demo: the paper's case studies, corrected",
+        f"seed {args.seed}; each case's interactive view (view.html), data and figures. Table: summary.md.",
+    )
     print(table)
     print(
         f"\nfigures, data (run.nc) and summaries are in {out.resolve()}/<scenario>_<nav>/;"
-        f" table in {out}/summary.md"
+        f" table in {out}/summary.md; all of it in {out}/index.html"
     )
+    return 0
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    from . import view_data
+    from .view_campaign import is_campaign, replay
+    from .view_page import write_view
+
+    src = Path(args.run_path)
+    if args.run is not None:
+        if not is_campaign(src):
+            raise ValueError(f"--run {args.run}: {src} is not a campaign folder (manifest.json)")
+        run = replay(src, args.run)
+        out = Path(args.out or src / "views" / f"run_{args.run:06d}.html")
+    else:
+        run = view_data.load(src)
+        out = Path(args.out or (src if src.is_dir() else src.parent) / "view.html")
+    mesh = args.mesh or view_data.scenario_mesh_path(run.summary.get("scenario"))
+    write_view(run, out, mesh=mesh, max_points=args.max_points, max_frames=args.max_frames)
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB)")
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from . import view_data
+
+    run = view_data.load(args.run_path)
+    src = Path(args.run_path)
+    out = Path(args.out or (src if src.is_dir() else src.parent))
+    paths = view_data.save_figures(run, out)
+    print("wrote " + ", ".join(str(p) for p in paths))
+    if run.missing:
+        print(f"(not in {src}: {', '.join(run.missing)}; their figures are not drawn)")
+    return 0
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    import math
+
+    from .view_campaign import datasets, replay
+    from .view_page import write_view
+    from .view_report import write_report
+
+    folder = Path(args.campaign)
+    runs, stats = datasets(folder)
+    if not args.html:
+        print(runs.to_dataframe().drop(columns=[], errors="ignore").describe().T.to_string())
+        return 0
+    views: dict[int, str] = {}
+    if args.views:  # the slowest to converge (never first), re-run in full for their views
+        t5 = [
+            (math.inf if math.isnan(x) else x, int(i))
+            for x, i in zip(runs["t_pos_5pct_s"].values, runs["run"].values, strict=True)
+        ]
+        for _, i in sorted(t5, reverse=True)[: args.views]:
+            write_view(replay(folder, i), folder / "views" / f"run_{i:06d}.html")
+            views[i] = f"views/run_{i:06d}.html"
+    out = Path(args.out or folder / "report.html")
+    write_report(runs, stats, out, campaign=str(folder), views={k: str(Path(v)) for k, v in views.items()})
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB{f', {len(views)} views' if views else ''})")
     return 0
 
 
@@ -139,6 +216,7 @@ def main(argv: list[str] | None = None) -> int:
         help="navigation filter (default: the scenario's)",
     )
     r.add_argument("--no-figures", action="store_true")
+    r.add_argument("--view", action="store_true", help="also write view.html (tse3gnc view)")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(fn=_cmd_run)
 
@@ -165,6 +243,39 @@ def main(argv: list[str] | None = None) -> int:
     d.add_argument("--seed", type=int, default=0)
     d.add_argument("--quiet", action="store_true")
     d.set_defaults(fn=_cmd_demo)
+
+    v = sub.add_parser("view", help="an interactive 3-D view of a run: one self-contained HTML file")
+    v.add_argument(
+        "run_path", metavar="RUN", help="a run folder (run.nc), a run.nc file or, with --run, a campaign"
+    )
+    v.add_argument("-o", "--out", help="the HTML file (default RUN/view.html)")
+    v.add_argument(
+        "--run", type=int, default=None, help="run index of a campaign (re-run in full for its view)"
+    )
+    v.add_argument(
+        "--mesh", default=None, help="OBJ/PLY mesh of the body (default: the scenario's, or its ellipsoid)"
+    )
+    v.add_argument("--max-frames", type=int, default=200, help="animation frames (default 200)")
+    v.add_argument(
+        "--max-points", type=int, default=2000, help="points per path and panel line (default 2000)"
+    )
+    v.set_defaults(fn=_cmd_view)
+
+    pl = sub.add_parser("plot", help="the PNG figures of a saved run (run.nc), without re-running it")
+    pl.add_argument("run_path", metavar="RUN", help="a run folder (run.nc) or a run.nc file")
+    pl.add_argument("--out", default=None, help="folder for the figures (default: the run's)")
+    pl.set_defaults(fn=_cmd_plot)
+
+    rp = sub.add_parser("report", help="a Monte Carlo campaign's statistics (--html: one interactive page)")
+    rp.add_argument("campaign", help="a campaign folder (tse3gnc mc --out)")
+    rp.add_argument(
+        "--html", action="store_true", help="write the report page (default CAMPAIGN/report.html)"
+    )
+    rp.add_argument("-o", "--out", default=None, help="the HTML file")
+    rp.add_argument(
+        "--views", type=int, default=0, help="also render the views of the N slowest-converging runs"
+    )
+    rp.set_defaults(fn=_cmd_report)
 
     s = sub.add_parser("scenarios", help="list the built-in scenarios")
     s.set_defaults(fn=_cmd_scenarios)
