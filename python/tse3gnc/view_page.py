@@ -48,7 +48,7 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
         rows=rows,
         cols=2,
         specs=[[{"type": "scene", "colspan": 2}, None]] + [[{}, {}] for _ in range(rows - 1)],
-        row_heights=[0.56] + [0.44 / (rows - 1)] * (rows - 1),
+        row_heights=[0.6] + [0.4 / (rows - 1)] * (rows - 1),
         vertical_spacing=0.07,
         horizontal_spacing=0.08,
         subplot_titles=[""] + [p["title"] for p in sorted(panels, key=lambda p: (p["row"], p["col"]))],
@@ -158,11 +158,11 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
         for k in frames_k
     ]
     fig.update_layout(
-        height=760 + 210 * (rows - 1),
+        height=900 + 200 * (rows - 1),
         margin={"l": 60, "r": 20, "t": 40, "b": 40},
         scene={
             "aspectmode": "cube",
-            "camera": {"eye": {"x": 1.4, "y": -1.4, "z": 0.9}},
+            "camera": {"eye": {"x": 1.2, "y": -1.2, "z": 0.7}},
             "uirevision": "keep",
         },
         legend={
