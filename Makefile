@@ -25,9 +25,18 @@ $(VENV)/.stamp: pyproject.toml
 	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20"
 	$(VPY) -m pip install -q numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" \
 	    pytest hypothesis scipy mpmath ruff mypy
+	$(VPY) -m pip install -q "plotly>=6" "selenium>=4.11"
 	@touch $@
 
 venv: $(VENV)/.stamp
+
+# The browser test of the HTML views (tests/python/test_view_browser.py): Debian's chromium and its driver.
+.PHONY: browserdeps
+browserdeps:
+	@if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then \
+	  echo "== installing chromium chromium-driver"; export DEBIAN_FRONTEND=noninteractive; \
+	  apt-get update -qq && apt-get install -y -qq -o DPkg::Lock::Timeout=600 chromium chromium-driver; \
+	fi
 
 # The Python package, built against the venv's numpy/pybind11 (no isolation: the build dir stays valid,
 # so a rebuild is incremental).
@@ -66,10 +75,10 @@ sanitize: san
 	cd $(SAN_BUILD) && TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 
-py-test: py
+py-test: py browserdeps
 	$(VENV)/bin/pytest -q tests/python
 
-pytest-only:
+pytest-only: browserdeps
 	$(VENV)/bin/pytest -q tests/python
 
 # CI (.ci/run). The C++ suite here is the sanitized one (`make sanitize`: one C++ build instead of two); the

@@ -162,7 +162,7 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
         margin={"l": 60, "r": 20, "t": 40, "b": 40},
         scene={
             "aspectmode": "cube",
-            "camera": {"eye": {"x": 1.2, "y": -1.2, "z": 0.7}},
+            "camera": {"eye": {"x": 1.35, "y": -1.35, "z": 0.8}},
             "uirevision": "keep",
         },
         legend={

@@ -172,3 +172,18 @@ def test_report_page_from_a_campaign(tmp_path):
     # A run's view command replays it exactly (same summary as in its file).
     rd = replay(tmp_path / "mc", 2)
     assert rd.summary["t_pos_5pct_s"] == want
+
+
+def test_cli_view_and_plot_from_a_saved_run(short_run, tmp_path, capsys):
+    from tse3gnc.cli import main
+
+    short_run.save(tmp_path / "r", figures=False)
+    assert main(["view", str(tmp_path / "r"), "--max-frames", "5", "--max-points", "100"]) == 0
+    assert (tmp_path / "r" / "view.html").stat().st_size > 4e6  # plotly.js inline
+    assert main(["plot", str(tmp_path / "r" / "run.nc"), "--out", str(tmp_path / "png")]) == 0
+    made = {p.name for p in (tmp_path / "png").iterdir()}
+    assert {"trajectory.png", "states.png", "estimation_errors.png", "tracking.png"} <= made
+    rd = view_data.load(tmp_path / "r")
+    assert ("control.png" in made) == ("u" not in rd.missing)
+    assert main(["view", str(tmp_path / "r"), "--run", "3"]) == 2  # not a campaign: a clear error
+    assert "not a campaign folder" in capsys.readouterr().err
