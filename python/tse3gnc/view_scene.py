@@ -180,11 +180,14 @@ class Reference:
         return True
 
     def static(self, ctx: Context, frame: str) -> list[Any]:
+        out = []
+        if frame == "N" and "orbit_N" in ctx.d:  # the whole desired orbit (in a live run; run.nc has none)
+            out.append(_line(np.asarray(ctx.d["orbit_N"]), "desired orbit", "#7f7f7f", 1.5))
         p = ctx.pos("ref", frame)[ctx.path_idx]
         if float(np.max(np.ptp(p, axis=0))) <= 1e-9 * max(1.0, float(np.max(np.abs(p)))):
-            return []  # a fixed point: the current-time marker shows it
+            return out  # a fixed point: the current-time marker shows it
         mode = str(ctx.d.get("mode", "hover"))
-        return [_line(p, f"reference path ({mode})", COLORS["ref"], 2, "dash")]
+        return out + [_line(p, f"reference path ({mode})", COLORS["ref"], 2, "dash")]
 
     def dynamic(self, ctx: Context, frame: str, k: int) -> list[Any]:
         p = _f32(ctx.pos("ref", frame)[k])
@@ -249,6 +252,8 @@ LAYERS: list[Any] = [Body(), Trajectories(), Reference(), SigmaEllipsoid(), Tria
 def scene_ranges(ctx: Context, frame: str) -> dict[str, list[float]]:
     """A cube holding the body and every path in the frame (aspect ratio 1, fixed while animating)."""
     pts = np.vstack([ctx.pos(w, frame) for w in ("true", "est", "ref")])
+    if frame == "N" and "orbit_N" in ctx.d:
+        pts = np.vstack([pts, np.asarray(ctx.d["orbit_N"])])
     rb = float(np.max(np.linalg.norm(ctx.vertices, axis=1)))
     lo = np.minimum(pts.min(axis=0), -rb)
     hi = np.maximum(pts.max(axis=0), rb)
