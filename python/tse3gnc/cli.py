@@ -175,7 +175,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     folder = Path(args.campaign)
     runs, stats = datasets(folder)
     if not args.html:
-        print(runs.to_dataframe().drop(columns=[], errors="ignore").describe().T.to_string())
+        print(runs.drop_dims("axis", errors="ignore").to_dataframe().describe().T.to_string())
         return 0
     views: dict[int, str] = {}
     if args.views:  # the slowest to converge (never first), re-run in full for their views
