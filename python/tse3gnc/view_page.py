@@ -54,7 +54,7 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
         subplot_titles=[""] + [p["title"] for p in sorted(panels, key=lambda p: (p["row"], p["col"]))],
     )
     frame_of: list[str | None] = []  # per trace: "N", "B" or None (the panels: always shown)
-    dynamic: list[tuple[int, Any, str]] = []  # (trace index, layer, frame)
+    dynamic: list[tuple[int, Any, str, int]] = []  # (trace index, layer, frame, its j-th trace)
     k0 = int(frames_k[0])
     for frame in FRAMES:
         for layer in LAYERS:
@@ -64,7 +64,7 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
                 fig.add_trace(tr, row=1, col=1)
                 frame_of.append(frame)
             for j, tr in enumerate(layer.dynamic(ctx, frame, k0)):
-                dynamic.append((len(frame_of), layer, frame, j))  # type: ignore[arg-type]
+                dynamic.append((len(frame_of), layer, frame, j))
                 fig.add_trace(tr, row=1, col=1)
                 frame_of.append(frame)
     cursors = []
@@ -109,26 +109,34 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
         for c in (1, 2):
             fig.update_xaxes(title_text="t [s]" if r == rows else None, row=r, col=c)
 
-    def per_frame(k: int) -> dict[str, Any]:
-        # Only the coordinates change from frame to frame (the layer contract): frames carry nothing else.
-        data: list[dict[str, Any]] = []
-        traces: list[int] = []
+    def coords(k: int) -> list[dict[str, np.ndarray]]:
+        """The coordinates of every dynamic trace at sample k (each layer evaluated once)."""
         cache: dict[tuple[int, str], list[Any]] = {}
-        for ti, layer, frame, j in dynamic:  # type: ignore[misc]
-            key = (id(layer), frame)
-            if key not in cache:
-                cache[key] = layer.dynamic(ctx, frame, k)
-            tr = cache[key][j]
-            upd: dict[str, Any] = {"type": tr["type"]}
-            for a in "xyz":  # a coordinate equal to the first frame's (the body's z in N) is not repeated
-                v = np.asarray(tr[a], np.float32)
-                if not np.array_equal(v, first[ti][a]):
-                    upd[a] = view_html.typed(v)
+        out = []
+        for _, layer, frame, j in dynamic:
+            if (id(layer), frame) not in cache:
+                cache[id(layer), frame] = layer.dynamic(ctx, frame, k)
+            tr = cache[id(layer), frame][j]
+            out.append({a: np.asarray(tr[a], np.float32) for a in "xyz"})
+        return out
+
+    per_k = [coords(int(k)) for k in frames_k]
+    # Only the coordinates change from frame to frame (the layer contract), and only those that change in
+    # some frame are carried (the body's z in N never does).
+    varies = [
+        [a for a in "xyz" if any(not np.array_equal(c[i][a], per_k[0][i][a]) for c in per_k)]
+        for i in range(len(dynamic))
+    ]
+
+    def frame_dict(n: int, k: int) -> dict[str, Any]:
+        data: list[dict[str, Any]] = []
+        for i, (ti, *_) in enumerate(dynamic):
+            upd: dict[str, Any] = {"type": fig.data[ti].type}
+            upd.update({a: view_html.typed(per_k[n][i][a]) for a in varies[i]})
             data.append(upd)
-            traces.append(ti)
-        for ti, yr in cursors:
+        for _, yr in cursors:
             data.append({"type": "scatter", "x": [float(t[k])] * 2, "y": yr})
-            traces.append(ti)
+        traces = [ti for ti, *_ in dynamic] + [ti for ti, _ in cursors]
         return {"name": f"{t[k]:.2f}", "data": data, "traces": traces}
 
     ranges = {f: scene_ranges(ctx, f) for f in FRAMES}
@@ -239,8 +247,7 @@ def build_figure(run: RunData, mesh: Any = None, max_points: int = 2000, max_fra
     fig.layout.sliders[0].y = y0 + 0.045
     fig.layout.updatemenus[0].y = y0 + 0.045
     out = fig.to_dict()
-    first = {ti: {a: np.asarray(getattr(fig.data[ti], a), np.float32) for a in "xyz"} for ti, *_ in dynamic}
-    out["frames"] = [per_frame(int(k)) for k in frames_k]
+    out["frames"] = [frame_dict(n, int(k)) for n, k in enumerate(frames_k)]
     info = {
         "samples": n,
         "path_stride": int(stride(n, max_points)),

@@ -55,6 +55,14 @@ def test_view_page_is_self_contained_and_decimated(short_run, tmp_path):
         for d in fr["data"]:
             assert set(d) <= {"type", "x", "y", "z"}
     assert fig["frames"][0]["name"] == "0.00" and fig["frames"][-1]["name"] == "30.00"
+    # Every frame carries each coordinate that changes in some frame, the first one too (going back to t = 0
+    # must put the triad back), and what it carries for t = 0 is the initial trace.
+    ti = next(i for i, tr in enumerate(fig["data"]) if tr.get("name") == "spacecraft x_S")
+    for fr in fig["frames"]:
+        upd = fr["data"][fr["traces"].index(ti)]
+        assert {"x", "y", "z"} <= set(upd)
+    first = fig["frames"][0]["data"][fig["frames"][0]["traces"].index(ti)]
+    np.testing.assert_array_equal(_decode(first["x"]), _decode(fig["data"][ti]["x"]))
 
 
 def _decode(spec) -> np.ndarray:

@@ -260,6 +260,17 @@ def test_view_in_the_browser(browser, pages):
     if os.environ.get("TSE3GNC_UPDATE_SCREENSHOT"):
         restyle([], [i for i in sigma if i in shown])
         _save_readme_shot(d, scene)
+        restyle(sigma)
+    # ... and back to the start: the triad is where it was.
+    grip = d.find_element(By.CSS_SELECTOR, "#view .slider-grip-rect")
+    ActionChains(d).drag_and_drop_by_offset(grip, -int(rail.rect["width"]) - 20, 0).perform()
+    d.execute_async_script(
+        f"""const done = arguments[0]; const g = {gd};
+        (function wait() {{ if (g._fullLayout.sliders[0].active === 0) setTimeout(done, 1000);
+          else setTimeout(wait, 100); }})();"""
+    )
+    c2 = _centroid(_region(_shot(d), scene, masks), COLORS["x_axis"])
+    assert np.linalg.norm(c2 - c0) < 3, (c0, c2)
     # The frame toggle: B, with the body still drawn.
     d.find_element(By.XPATH, "//*[name()='text' and contains(., 'body frame B')]").click()
     time.sleep(1.5)
