@@ -4,8 +4,9 @@ For each page (a run's view, a campaign report, the demo index): no JavaScript c
 network request at all (Chrome's performance log lists every request the page makes; a control page shows
 that a request and an error would be seen). On the view: the body mesh and both trajectories are drawn (the
 scene differs from the empty scene, and each one's colour is in the scene and goes when that trace is
-hidden); moving the slider moves the spacecraft's triad on the screen; the N/B toggle switches frames. The
-report: a scatter point's hover label names its run and clicking it shows that run's view command.
+hidden); moving the slider moves the spacecraft's triad on the screen (and back); the N/B toggle switches
+frames; play advances the slider. The report: a scatter point's hover label names its run and clicking it
+shows that run's view command.
 
 chromium and chromium-driver come from apt (``make test`` installs them; this test tries apt-get itself when
 run as root, and skips, saying why, only where they cannot be installed). TSE3GNC_UPDATE_SCREENSHOT=1 also
@@ -83,6 +84,9 @@ def browser():
     d = webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=o)
     d.set_script_timeout(300)
     d.set_page_load_timeout(300)
+    d.command_executor.client_config.timeout = (
+        600  # a loaded machine: one command may exceed the 120 s default
+    )
     yield d
     d.quit()
 
@@ -276,6 +280,15 @@ def test_view_in_the_browser(browser, pages):
     time.sleep(1.5)
     assert d.execute_script(f"return {gd}.layout.scene.xaxis.title.text;") == "x_B [m]"
     assert _count_body(_region(_shot(d), scene, masks)) > 150
+    # Play runs the frames (the slider advances by itself); pause stops them.
+    d.find_element(By.XPATH, "//*[name()='text' and text()='play']").click()
+    active = d.execute_async_script(
+        f"""const done = arguments[0]; const g = {gd}, t0 = Date.now();
+        (function wait() {{ const a = g._fullLayout.sliders[0].active;
+          if (a > 0 || Date.now() - t0 > 60000) done(a); else setTimeout(wait, 100); }})();"""
+    )
+    d.find_element(By.XPATH, "//*[name()='text' and text()='pause']").click()
+    assert active > 0, "play did not advance the slider within 60 s"
     errors, requests = _problems(d, pages["view"].as_uri())
     assert not errors and not requests, (errors, requests)
 
