@@ -122,7 +122,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         out,
         [(f"{name}_{nav}", s) for (name, nav), s in zip(cases, summaries, strict=True)],
         "tse3gnc demo: the paper's case studies, corrected",
-        f"seed {args.seed}; each case's interactive view (view.html), data and figures. Table: summary.md.",
+        f"seed {args.seed}; each case's interactive view (view.html), data and figures.",
     )
     print(table)
     print(

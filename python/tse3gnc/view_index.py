@@ -44,5 +44,8 @@ def write_index(out: str | Path, cases: list[tuple[str, dict[str, Any]]], title:
         f"<h1>{html.escape(title)}</h1>"
         + (f"<p class='note'>{html.escape(note)}</p>" if note else "")
         + f"<table class='sum' id='cases'>{''.join(rows)}</table>"
+        + "".join(
+            f"<p><a href='{f}'>{f}</a></p>" for f in ("summary.md", "summary.json") if (out / f).is_file()
+        )
     )
     return view_html.write_page(out / "index.html", title, body, plotly=False)
