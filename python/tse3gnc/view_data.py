@@ -102,7 +102,7 @@ def load(path: str | Path) -> RunData:
     nc = p / "run.nc" if p.is_dir() else p
     if not nc.is_file():
         raise ValueError(f"run {str(path)!r}: expected a run folder holding run.nc, or a run.nc file")
-    with xr.open_dataset(nc, engine="h5netcdf") as ds:
+    with xr.open_dataset(nc) as ds:  # h5netcdf or scipy, whichever wrote it
         ds = ds.load()
     data: dict[str, Any] = {"t": np.asarray(ds["time"].values, dtype=float)}
     for name, var in ds.data_vars.items():
