@@ -249,9 +249,10 @@ void bind_sensors(py::module_ m) {
              return validated(c);
            }),
            py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"), py::arg("width"), py::arg("height"),
-           py::arg("R_SC") = Mat3<double>::Identity(), py::arg("t_S") = Vec3<double>::Zero(),
-           py::arg("sigma_px") = 0.5, py::arg("max_emission") = 1.2217304763960306,
-           py::arg("max_incidence") = 1.3962634015954636, py::arg("occlusion_tol") = 0.5)
+           py::arg("R_SC") = Mat3<double>(Mat3<double>::Identity()),
+           py::arg("t_S") = Vec3<double>(Vec3<double>::Zero()), py::arg("sigma_px") = 0.5,
+           py::arg("max_emission") = 1.2217304763960306, py::arg("max_incidence") = 1.3962634015954636,
+           py::arg("occlusion_tol") = 0.5)
       .def_readonly("fx", &Cam::fx)
       .def_readonly("fy", &Cam::fy)
       .def_readonly("sigma_px", &Cam::sigma_px)
@@ -262,7 +263,7 @@ void bind_sensors(py::module_ m) {
             const Arg R = b.add(R_obj, "R", {3, 3}), r = b.add(r_obj, "r", {3}), p = b.add(p_obj, "p_N", {3});
             Array out = b.out({2});
             for (py::ssize_t i = 0; i < b.n; ++i)
-              Eigen::Map<Vec2<double>>(out.mutable_data() + 2 * i) =
+              Eigen::Map<sensors::Vec2<double>>(out.mutable_data() + 2 * i) =
                   sensors::camera_predict(c, pose(R, r, i), v3_at(p, i));
             return out;
           },
@@ -304,7 +305,7 @@ void bind_sensors(py::module_ m) {
             for (py::ssize_t i = 0; i < b.n; ++i) {
               if (has_noise)
                 for (py::ssize_t k = 0; k < L; ++k)
-                  nz->col(k) = Eigen::Map<const Vec2<double>>(noise.at(i) + 2 * k);
+                  nz->col(k) = Eigen::Map<const sensors::Vec2<double>>(noise.at(i) + 2 * k);
               const State<double> x = pose(R, r, i);
               const Mat3<double> R_NB = rot_at(RNB, i, "R_NB");
               const Vec3<double> sN = v3_at(sun, i);
@@ -345,8 +346,9 @@ void bind_sensors(py::module_ m) {
              a.max_range = max_range, a.sigma = sigma;
              return validated(a);
            }),
-           py::arg("boresight_S") = Vec3<double>::UnitZ(), py::arg("t_S") = Vec3<double>::Zero(),
-           py::arg("max_range") = 7000.0, py::arg("sigma") = 0.1)
+           py::arg("boresight_S") = Vec3<double>(Vec3<double>::UnitZ()),
+           py::arg("t_S") = Vec3<double>(Vec3<double>::Zero()), py::arg("max_range") = 7000.0,
+           py::arg("sigma") = 0.1)
       .def(
           "measure",
           [](const Alt& a, const Shape& s, py::handle R_obj, py::handle r_obj, py::handle RNB_obj,
@@ -387,7 +389,8 @@ void bind_sensors(py::module_ m) {
              st.sigma_cross = sc, st.sigma_boresight = sb;
              return validated(st);
            }),
-           py::arg("R_ST") = Mat3<double>::Identity(), py::arg("misalignment") = Vec3<double>::Zero(),
+           py::arg("R_ST") = Mat3<double>(Mat3<double>::Identity()),
+           py::arg("misalignment") = Vec3<double>(Vec3<double>::Zero()),
            py::arg("sigma_cross") = 5 * 4.84813681109536e-6,
            py::arg("sigma_boresight") = 40 * 4.84813681109536e-6)
       .def_property_readonly("covariance",

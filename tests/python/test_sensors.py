@@ -53,7 +53,8 @@ def brute_range(v: np.ndarray, f: np.ndarray, o: np.ndarray, d: np.ndarray) -> f
 def look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
     """R (S to N) with S z toward the target."""
     z = (target - eye) / np.linalg.norm(target - eye)
-    x = np.cross([0.0, 0.0, 1.0], z)
+    up = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = np.cross(up, z)
     x /= np.linalg.norm(x)
     return np.column_stack([x, np.cross(z, x), z])
 
@@ -152,7 +153,8 @@ def test_altimeter_against_brute_force(bennu):
     assert np.isnan(out["range"][2:]).all() and (out["face"][2:] == -1).all()
     assert not out["jacobian"][2:].any() and out["jacobian"][:2, 3:6].any()
     noisy = alt.measure(shape, R, eyes, np.eye(3), noise=np.full(4, 2.0))
-    np.testing.assert_allclose(noisy["range"] - out["range"], 0.2, atol=1e-9, equal_nan=False)
+    np.testing.assert_allclose(noisy["range"][:2] - out["range"][:2], 0.2, atol=1e-9)
+    assert np.isnan(noisy["range"][2:]).all()
 
 
 def test_star_tracker_and_gyro_batched():
