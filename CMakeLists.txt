@@ -16,8 +16,14 @@ if(NOT DEFINED PROJECT_IS_TOP_LEVEL)
   string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" PROJECT_IS_TOP_LEVEL)
 endif()
 
-option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${PROJECT_IS_TOP_LEVEL})
-option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The CMake convention BUILD_TESTING=OFF (as set by packagers) turns tests and benchmarks off by default, so
+# that configuring and installing this header-only library compiles nothing; TSE3GNC_BUILD_* still override.
+set(_tse3gnc_build_default ${PROJECT_IS_TOP_LEVEL})
+if(DEFINED BUILD_TESTING AND NOT BUILD_TESTING)
+  set(_tse3gnc_build_default OFF)
+endif()
+option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${_tse3gnc_build_default})
+option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${_tse3gnc_build_default})
 option(TSE3GNC_BUILD_PYTHON "Build the pybind11 module tse3gnc._core" OFF)
 option(TSE3GNC_INSTALL "Install the headers and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(TSE3GNC_NATIVE "Compile the Python module for this machine's CPU (-march=native)" OFF)
@@ -57,6 +63,19 @@ if(TSE3GNC_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 
+  # The filter model contract (filter/model_contract.hpp): a model missing a member must fail to compile
+  # with a message naming it (syntax-only compiles of tests/cpp/contract/*.cpp).
+  foreach(_case IN ITEMS missing_lift:lift missing_jacobian:ekf_transition)
+    string(REPLACE ":" ";" _pair ${_case})
+    list(GET _pair 0 _file)
+    list(GET _pair 1 _member)
+    add_test(NAME filter.contract.${_file}
+             COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
+                     -I${EIGEN3_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/contract/${_file}.cpp)
+    set_tests_properties(filter.contract.${_file} PROPERTIES PASS_REGULAR_EXPRESSION
+                                                             "filter model: missing `[^`]*${_member}")
+  endforeach()
+
   # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project (with
   # the same compiler; in a sanitized build, with the sanitizers too).
   if(TSE3GNC_INSTALL)
@@ -76,6 +95,14 @@ if(TSE3GNC_BUILD_TESTS)
                      --test-command tse3gnc_example)
     set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
   endif()
+
+  # BUILD_TESTING=OFF: a fresh configure, build and install of this tree compiles nothing and installs the
+  # package (cmake/check_no_testing.cmake).
+  add_test(NAME build.no_testing
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/no_testing -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_testing.cmake)
+  set_tests_properties(build.no_testing PROPERTIES TIMEOUT 300)
 endif()
 
 # ---------------------------------------------------------------------------------------------------------
