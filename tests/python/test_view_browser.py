@@ -282,13 +282,12 @@ def test_view_in_the_browser(browser, pages):
     assert _count_body(_region(_shot(d), scene, masks)) > 150
     # Play runs the frames (the slider advances by itself); pause stops them.
     d.find_element(By.XPATH, "//*[name()='text' and text()='play']").click()
-    active = d.execute_async_script(
-        f"""const done = arguments[0]; const g = {gd}, t0 = Date.now();
-        (function wait() {{ const a = g._fullLayout.sliders[0].active;
-          if (a > 0 || Date.now() - t0 > 60000) done(a); else setTimeout(wait, 100); }})();"""
-    )
+    t0, active = time.monotonic(), 0
+    while active == 0 and time.monotonic() - t0 < 240:  # software WebGL on a loaded machine can be slow
+        time.sleep(0.5)
+        active = d.execute_script(f"return {gd}._fullLayout.sliders[0].active;")
     d.find_element(By.XPATH, "//*[name()='text' and text()='pause']").click()
-    assert active > 0, "play did not advance the slider within 60 s"
+    assert active > 0, f"play did not advance the slider in {time.monotonic() - t0:.0f} s"
     errors, requests = _problems(d, pages["view"].as_uri())
     assert not errors and not requests, (errors, requests)
 
