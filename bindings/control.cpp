@@ -199,7 +199,7 @@ py::dict reference_dict(const Batch* lead, int drop, py::ssize_t n,
 void bind_control(pybind11::module_ m) {
   using Ctl = control::TrackingController<D>;
   py::class_<Ctl>(m, "TrackingController",
-                  "Geometric tracking controller on TSE(3) (paper Eq. 51-56, DESIGN.md section 7).")
+                  "Geometric tracking controller on TSE(3) (paper Eq. 51-56, docs/design.md section 7).")
       .def(py::init(&make_controller), py::arg("mass"), py::arg("inertia"), py::arg("k1"), py::arg("k2"),
            py::arg("kappa"), py::arg("a"), py::arg("frame") = "inertial",
            py::arg("gravity_compensation") = false, py::arg("feedforward") = false,

@@ -1,7 +1,7 @@
-// Bindings of the dynamics area: the paper's gravity fields (Eq. 15-16 corrected, DESIGN.md 4), the gravity
-// wrench on the extended spacecraft (Eq. 17-20 corrected), the rigid body (Eq. 11-12) and the integrators.
-// Numpy in and out, batched over leading dimensions; every argument is validated here and a bad one is a
-// ValueError (TypeError for a non-numeric array) naming it.
+// Bindings of the dynamics area: the paper's gravity fields (Eq. 15-16 corrected, docs/design.md section 4),
+// the gravity wrench on the extended spacecraft (Eq. 17-20 corrected), the rigid body (Eq. 11-12) and the
+// integrators. Numpy in and out, batched over leading dimensions; every argument is validated here and a bad
+// one is a ValueError (TypeError for a non-numeric array) naming it.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -420,9 +420,9 @@ py::dict propagate(py::handle body_obj, py::handle field, double spin_rate, py::
 void bind_dynamics(py::module_ m) {
   // ---- fields
   // -----------------------------------------------------------------------------------------------
-  py::class_<PM> pm(
-      m, "PointMass",
-      "Point-mass (or homogeneous sphere) field U = mu/r in the small-body frame B (DESIGN.md 4).");
+  py::class_<PM> pm(m, "PointMass",
+                    "Point-mass (or homogeneous sphere) field U = mu/r in the small-body frame B "
+                    "(docs/design.md section 4).");
   pm.def(py::init([](double mu) { return PM(py_detail::positive(mu, "mu")); }), py::arg("mu"),
          "mu: GM [m^3/s^2], finite > 0.")
       .def("__repr__", [](const PM& f) { return "PointMass(mu=" + fmt(f.mu()) + ")"; })
@@ -432,7 +432,7 @@ void bind_dynamics(py::module_ m) {
 
   py::class_<D2> d2(
       m, "Degree2",
-      "Degree-2 field (the paper's Eq. 15-16, corrected in DESIGN.md 4): U = mu/r + mu R^2/r^3 "
+      "Degree-2 field (the paper's Eq. 15-16, corrected in docs/design.md section 4): U = mu/r + mu R^2/r^3 "
       "[C20 (3 z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2], C20 and C22 dimensionless. Valid outside the "
       "reference sphere |x| >= r_ref.");
   d2.def(py::init([](double mu, double c20, double c22, double r_ref) {
@@ -440,7 +440,8 @@ void bind_dynamics(py::module_ m) {
                      py_detail::finite(c22, "c22"), py_detail::positive(r_ref, "r_ref"));
          }),
          py::arg("mu"), py::arg("c20"), py::arg("c22"), py::arg("r_ref"),
-         "mu [m^3/s^2] > 0; c20, c22 dimensionless (not the paper's printed km^-2 values, see DESIGN.md 9); "
+         "mu [m^3/s^2] > 0; c20, c22 dimensionless (not the paper's printed km^-2 values, see docs/design.md "
+         "section 9); "
          "r_ref [m] > 0.")
       .def_static(
           "from_ellipsoid",
@@ -477,7 +478,7 @@ void bind_dynamics(py::module_ m) {
   py::class_<EE> ee(
       m, "ExactEllipsoid",
       "Exterior field of a homogeneous triaxial ellipsoid, semi-axes a, b, c [m] along x, y, z of B, "
-      "in closed form with Carlson's R_F and R_D (beyond the paper; DESIGN.md 4).");
+      "in closed form with Carlson's R_F and R_D (beyond the paper; docs/design.md section 4).");
   ee.def(py::init([](double mu, double a, double b, double c) {
            return EE(py_detail::positive(mu, "mu"), py_detail::positive(a, "a"), py_detail::positive(b, "b"),
                      py_detail::positive(c, "c"));
@@ -513,7 +514,8 @@ void bind_dynamics(py::module_ m) {
         return py::make_tuple(c20, c22, r_ref);
       },
       py::arg("a"), py::arg("b"), py::arg("c"),
-      "(c20, c22, r_ref) of a homogeneous ellipsoid, semi-axes a >= b >= c [m] (Eq. 16 corrected, DESIGN.md "
+      "(c20, c22, r_ref) of a homogeneous ellipsoid, semi-axes a >= b >= c [m] (Eq. 16 corrected, "
+      "docs/design.md section "
       "4).");
 
   m.def(

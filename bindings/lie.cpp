@@ -1,4 +1,4 @@
-// Bindings of the lie area: tse3gnc._core.lie (DESIGN.md section 3), numpy in and out, batched.
+// Bindings of the lie area: tse3gnc._core.lie (docs/design.md section 3), numpy in and out, batched.
 //
 // Every function takes one element or a batch with leading dimensions and maps a C++ kernel over the
 // batch with raw pointers (numpy's row-major layout, read through row-major Eigen::Map). Per-call
@@ -390,7 +390,8 @@ void bind_lie(py::module_ m) {
       py::arg("xi"),
       doc("se3_coad(xi) -> (..., 6, 6)\n\nad*_xi = ad_xi^T = [[-Theta^, -rho^], [0, -Theta^]], the operator "
           "of the\n"
-          "equations of motion I V_dot = ad*_V I V + u (paper Eq. 11; Eq. 14's signs are wrong, DESIGN 3).")
+          "equations of motion I V_dot = ad*_V I V + u (paper Eq. 11; Eq. 14's signs are wrong, "
+          "docs/design.md section 3).")
           .c_str());
 
   m.def(

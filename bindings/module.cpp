@@ -5,7 +5,7 @@
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "tse3gnc compiled core (C++/Eigen). Use the tse3gnc package, not this module directly.";
-  tse3gnc::bind_lie(m.def_submodule("lie", "SO(3)/SE(3) Lie-group operations (DESIGN section 3)"));
+  tse3gnc::bind_lie(m.def_submodule("lie", "SO(3)/SE(3) Lie-group operations (docs/design.md section 3)"));
   tse3gnc::bind_dynamics(m.def_submodule("dynamics", "Gravity fields, rigid-body dynamics and integrators"));
   tse3gnc::bind_filter(m.def_submodule("filter", "Filters on TSE(3): Ukf, Ekf, Iekf"));
   tse3gnc::bind_control(m.def_submodule("control", "Geometric tracking control and guidance"));

@@ -434,7 +434,7 @@ void bind_loop(py::module_ m, const char* name, const char* doc) {
 
 void bind_sim(py::module_ m) {
   bind_loop<Loop>(m, "ClosedLoop", R"doc(
-The closed loop of DESIGN section 8, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
+The closed loop of docs/design.md section 8, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
 sensors, the UKF on TSE(3), guidance and the tracking controller at the filter rate.
 
 ClosedLoop(config: dict) takes the flat SI dictionary of tse3gnc.run.sim_config. advance(n) runs up to n

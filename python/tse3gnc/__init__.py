@@ -1,6 +1,6 @@
 """tse3gnc: guidance, navigation and control of a rigid spacecraft on SE(3)/TSE(3) near small bodies.
 
-Conventions (DESIGN.md section 2): SI units; rotation first in every tangent vector, twist and wrench
+Conventions (docs/design.md section 2): SI units; rotation first in every tangent vector, twist and wrench
 ([Theta; rho], [omega; v], [M; F]); R maps spacecraft-frame components to the inertial frame N.
 
     from tse3gnc import Scenario, run

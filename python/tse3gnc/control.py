@@ -1,4 +1,4 @@
-"""Geometric tracking control on TSE(3) (paper Eq. 51-56; DESIGN.md section 7).
+"""Geometric tracking control on TSE(3) (paper Eq. 51-56; docs/design.md section 7).
 
 Errors (Eq. 51) in one stated frame: eps_R = R_ref^T R, omega_err = omega - eps_R^T omega_ref (S),
 e = r - r_ref (N), v_err = v - R^T v_ref (S). Morse function s(eps_R) = sum_i a_i (eps_R^T e_i) x e_i with

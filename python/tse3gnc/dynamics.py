@@ -1,4 +1,4 @@
-"""Rigid-body dynamics on TSE(3) and its integrators (paper Eq. 11-14, DESIGN.md sections 3-4).
+"""Rigid-body dynamics on TSE(3) and its integrators (paper Eq. 11-14, docs/design.md sections 3-4).
 
 State: R maps the spacecraft frame S to the inertial frame N, r is the centre of mass in N, omega and v are in
 S (V = [omega; v]); I V_dot = ad*_V I V + u_g + u_c with I = blockdiag(J, m I3) (Eq. 12), ad* of Eq. 13 and

@@ -1,4 +1,4 @@
-"""Type stub of tse3gnc.dynamics (Eq. 11-14, DESIGN.md sections 3-4)."""
+"""Type stub of tse3gnc.dynamics (Eq. 11-14, docs/design.md sections 3-4)."""
 
 from dataclasses import dataclass
 from typing import Any

@@ -1,4 +1,5 @@
-"""Gravity fields of the small body and the gravity wrench on the extended spacecraft (DESIGN.md section 4).
+"""Gravity fields of the small body and the gravity wrench on the extended spacecraft
+(docs/design.md section 4).
 
 Fields are expressed in the small-body frame B (x the longest axis, z the shortest) with U > 0 and
 a = +grad U. Each takes one point (3,) or a batch (N, 3) (any leading shape) and returns (), (N,), (N, 3) or

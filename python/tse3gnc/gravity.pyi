@@ -1,4 +1,4 @@
-"""Type stub of tse3gnc.gravity (DESIGN.md section 4). Shapes in the comments; '...' is any batch."""
+"""Type stub of tse3gnc.gravity (docs/design.md section 4). Shapes in the comments; '...' is any batch."""
 
 from typing import Any
 

@@ -1,7 +1,7 @@
 """High-fidelity environment beyond the paper (issue 9): spherical harmonics of degree and order N, the exact
 gravity of a homogeneous polyhedron (Werner & Scheeres 1997) and solar radiation pressure.
 
-The gravity fields share the interface of the paper's fields (Eq. 15-16 corrected, DESIGN.md section 4):
+The gravity fields share the interface of the paper's fields (Eq. 15-16 corrected, docs/design.md section 4):
 ``potential(x)``, ``acceleration(x)``, ``hessian(x)``, ``inside(x)`` with x of shape (3,) or (..., 3) in the
 small-body frame B, U > 0 and a = +grad U; the Hessian gives the gravity-gradient torque (Eq. 20 generalised).
 The SRP models return the wrench u = [M; F] in the spacecraft frame S (Eq. 11's ordering) for R (S to N) and
@@ -40,7 +40,7 @@ __all__ = [
 def field_from_config(
     gravity: Mapping[str, Any], mu: float, base_dir: str | os.PathLike[str] | None = None
 ) -> SphericalHarmonics | Polyhedron:
-    """The field of a scenario's ``[gravity]`` table for the file-based models (DESIGN.md section 10).
+    """The field of a scenario's ``[gravity]`` table for the file-based models (docs/design.md section 10).
 
     ``model = "spherical_harmonics"``: the coefficient file (its own mu and r_ref are used);
     ``model = "polyhedron"``: the OBJ/PLY mesh with the body's ``mu``. A relative ``file`` is taken relative

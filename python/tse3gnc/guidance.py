@@ -1,4 +1,4 @@
-"""Guidance: hover and orbit references for the tracking controller (DESIGN.md section 7).
+"""Guidance: hover and orbit references for the tracking controller (docs/design.md section 7).
 
 A reference holds, in SI and in the inertial frame N: ``R`` the reference attitude (S_ref to N), ``r``, ``v``,
 ``a`` the reference position, inertial velocity and acceleration, and ``omega``, ``omega_dot`` the reference

@@ -1,4 +1,4 @@
-"""SO(3)/SE(3) Lie-group operations (DESIGN.md section 3), compiled in C++ (tse3gnc._core.lie).
+"""SO(3)/SE(3) Lie-group operations (docs/design.md section 3), compiled in C++ (tse3gnc._core.lie).
 
 Conventions: rotation vectors Theta = angle * axis (paper Eq. 5), R = exp(Theta^) (Eq. 8); tangent vectors
 and twists are ordered rotation first, xi = [Theta; rho]; ad_xi = [[Theta^, 0], [rho^, Theta^]] (Eq. 13) and

@@ -1,4 +1,6 @@
-"""Type stub of tse3gnc.lie (SO(3)/SE(3), DESIGN.md section 3). Shapes in the comments; '...' is any batch."""
+"""Type stub of tse3gnc.lie (SO(3)/SE(3), docs/design.md section 3).
+
+Shapes in the comments; '...' is any batch."""
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray

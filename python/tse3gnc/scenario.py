@@ -1,4 +1,4 @@
-"""Scenario files: TOML, validated on load, converted once to SI (DESIGN.md sections 2, 9, 10).
+"""Scenario files: TOML, validated on load, converted once to SI (docs/design.md sections 2, 9, 10).
 
 A scenario is a TOML file with the tables ``[body]``, ``[gravity]``, ``[spacecraft]``, ``[initial]``,
 ``[guidance]``, ``[control]``, ``[sensors]``, ``[process_noise]``, ``[filter]`` and optionally ``[faults]``

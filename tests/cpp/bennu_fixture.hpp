@@ -1,6 +1,6 @@
-// The Bennu hover of the paper's Table 2 (DESIGN.md section 9 values, hover point on the start's side), as
-// a closed-loop configuration for the embedded-build tests (test_no_exceptions, test_float, the C interface
-// test). The same numbers as test_closed_loop.cpp's bennu().
+// The Bennu hover of the paper's Table 2 (docs/design.md section 9 values, hover point on the start's side),
+// as a closed-loop configuration for the embedded-build tests (test_no_exceptions, test_float, the C
+// interface test). The same numbers as test_closed_loop.cpp's bennu().
 #pragma once
 
 #include <cmath>

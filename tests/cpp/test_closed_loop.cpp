@@ -23,7 +23,8 @@ Vec12 sig(double th, double r, double w, double v) {
   return s;
 }
 
-/// Table 2 (Bennu), DESIGN 9 values; the hover point on the start's side (the paper's path crosses the body).
+/// Table 2 (Bennu), docs/design.md section 9 values; the hover point on the start's side (the paper's path
+/// crosses the body).
 sim::ClosedLoopConfig<Field> bennu(double duration, bool clear_path = true) {
   sim::ClosedLoopConfig<Field> c;
   c.body.mass = 60.0;

@@ -1,7 +1,7 @@
 // Closed-loop tests with perfect knowledge of the state: truth by the LGVI at 0.01 s in the degree-2 field of
 // the spinning body, guidance and control at 10 Hz with the wrench held between control instants
-// (DESIGN.md sections 4, 7, 9; the paper's Tables 1 and 2 corrected to SI). Measured figures are printed as
-// "MEASURED ..." lines.
+// (docs/design.md sections 4, 7, 9; the paper's Tables 1 and 2 corrected to SI). Measured figures are printed
+// as "MEASURED ..." lines.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,7 +64,7 @@ struct Degree2Through : gravity::Degree2<double> {
   bool inside(const V3& x_B) const noexcept { return x_B.squaredNorm() < 1.0; }
 };
 
-// ---- Bennu (Table 2, DESIGN section 9) ----
+// ---- Bennu (Table 2, docs/design.md section 9) ----
 struct Bennu {
   Degree2Through field{5.2, -0.0279809, 0.0051688, 282.5};
   double spin = 2 * M_PI / (4.296 * 3600);

@@ -15,14 +15,14 @@ from tse3gnc import gravity as g
 from tse3gnc import lie
 
 MU = 5.2
-C20, C22, RREF = -0.0279809, 0.0051688, 282.5  # DESIGN.md section 9
+C20, C22, RREF = -0.0279809, 0.0051688, 282.5  # docs/design.md section 9
 SPIN = 2 * np.pi / (4.296 * 3600)
 M, JDIAG = 60.0, np.array([4.97, 6.16, 8.37])
 DEG = np.pi / 180
 
 
 def table2() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Paper Table 2 (DESIGN 9): Theta0 a rotation vector, v0 inertial (converted to S)."""
+    """Paper Table 2 (docs/design.md section 9): Theta0 a rotation vector, v0 inertial (converted to S)."""
     R0 = lie.so3_exp(np.array([-30.0, -25.0, 18.0]) * DEG)
     r0 = np.array([1600.0, -1300.0, -1000.0])
     omega0 = np.array([115.0, 60.0, 96.0]) * DEG
@@ -36,7 +36,7 @@ def body() -> dyn.RigidBody:
 
 # ---- an independent model: quaternions, inertial velocity, six point masses, the field by hand ---------
 def degree2_acceleration(x: np.ndarray) -> np.ndarray:
-    """grad of DESIGN 4's U (B frame), rows of x."""
+    """grad of docs/design.md section 4's U (B frame), rows of x."""
     r = np.linalg.norm(x, axis=-1, keepdims=True)
     P = C20 * (3 * x[..., 2:3] ** 2 - r**2) / 2 + 3 * C22 * (x[..., 0:1] ** 2 - x[..., 1:2] ** 2)
     dP = np.concatenate(

@@ -10,7 +10,6 @@ from scipy import stats
 from scipy.spatial.transform import Rotation
 
 from filter_helpers import build
-
 from tse3gnc import dynamics, filter, gravity, lie
 
 MU = 5.2

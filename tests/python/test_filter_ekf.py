@@ -13,7 +13,6 @@ from scipy.linalg import expm, logm
 from scipy.spatial.transform import Rotation
 
 from filter_helpers import build
-
 from tse3gnc import dynamics, filter, gravity, lie
 
 MU = 5.2

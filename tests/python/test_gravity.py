@@ -15,19 +15,20 @@ from tse3gnc import gravity as g
 from tse3gnc import lie
 
 MU, A, B, C = 5.2, 282.5, 267.5, 254.0
-C20, C22, RREF = -0.0279809, 0.0051688, 282.5  # DESIGN.md section 9
+C20, C22, RREF = -0.0279809, 0.0051688, 282.5  # docs/design.md section 9
 M, JDIAG = 60.0, np.array([4.97, 6.16, 8.37])
 
 
 def degree2_potential(x: np.ndarray) -> np.ndarray:
-    """DESIGN.md section 4, written out independently."""
+    """docs/design.md section 4, written out independently."""
     r = np.linalg.norm(x, axis=-1)
     x2, y2, z2 = x[..., 0] ** 2, x[..., 1] ** 2, x[..., 2] ** 2
     return MU / r + MU * RREF**2 / r**3 * (C20 * (3 * z2 / r**2 - 1) / 2 + 3 * C22 * (x2 - y2) / r**2)
 
 
 def degree2_acceleration(x: np.ndarray) -> np.ndarray:
-    """grad U of DESIGN 4 by hand: U2 = mu R^2 P(x)/r^5, P = C20 (3z^2 - r^2)/2 + 3 C22 (x^2 - y^2)."""
+    """grad U of docs/design.md section 4 by hand: U2 = mu R^2 P(x)/r^5,
+    P = C20 (3z^2 - r^2)/2 + 3 C22 (x^2 - y^2)."""
     r = np.linalg.norm(x, axis=-1, keepdims=True)
     P = C20 * (3 * x[..., 2:3] ** 2 - r**2) / 2 + 3 * C22 * (x[..., 0:1] ** 2 - x[..., 1:2] ** 2)
     dP = np.concatenate(
@@ -108,7 +109,7 @@ def test_ellipsoid_coefficients() -> None:
     assert c20 == pytest.approx(C20, abs=5e-8) and c22 == pytest.approx(C22, abs=5e-8)
     f = g.Degree2.from_ellipsoid(MU, A, B, C)
     assert (f.c20, f.c22, f.r_ref, f.mu) == (c20, c22, r_ref, MU)
-    # (2c^2 - a^2 - b^2)/10 and (a^2 - b^2)/20 in units of R^2 (DESIGN 4), for another body.
+    # (2c^2 - a^2 - b^2)/10 and (a^2 - b^2)/20 in units of R^2 (docs/design.md section 4), for another body.
     c20, c22, r_ref = g.ellipsoid_coefficients(3.0, 2.0, 1.0)
     assert c20 == pytest.approx((2 - 9 - 4) / 90) and c22 == pytest.approx(5 / 180) and r_ref == 3.0
 

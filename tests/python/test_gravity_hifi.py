@@ -16,7 +16,7 @@ C20, C22 = -0.0279809, 0.0051688
 
 
 def degree2_potential(x: np.ndarray) -> np.ndarray:
-    """DESIGN.md section 4, written out independently."""
+    """docs/design.md section 4, written out independently."""
     r = np.linalg.norm(x, axis=-1)
     z2, x2, y2 = x[..., 2] ** 2, x[..., 0] ** 2, x[..., 1] ** 2
     return MU / r + MU * A**2 / r**3 * (C20 * (3 * z2 / r**2 - 1) / 2 + 3 * C22 * (x2 - y2) / r**2)

@@ -292,8 +292,9 @@ def test_keyword_arguments_and_docstrings():
 
 
 # ---------------------------------------------------------------------------------------------------------
-# Accuracy against mpmath at 40 digits (DESIGN 3: 1e-14 for exp/log/Ad, 1e-12 for the Jacobians), for
-# angles from 1e-12 to pi - 1e-9 and on both sides of every small-angle switch (conventions.hpp tol::).
+# Accuracy against mpmath at 40 digits (docs/design.md section 3: 1e-14 for exp/log/Ad, 1e-12 for the
+# Jacobians), for angles from 1e-12 to pi - 1e-9 and on both sides of every small-angle switch
+# (conventions.hpp tol::).
 # The reference starts from the same double input; for the logs it is the exact log of the double matrix.
 
 SWITCHES = [1e-4, 0.5, 2 * math.asin(1e-8)]

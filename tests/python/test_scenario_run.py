@@ -27,7 +27,7 @@ def test_builtin_scenarios_load_in_si():
     assert b["sensors"]["sigma_theta_rad"] == pytest.approx(math.radians(28.65))
     p = Scenario.load("pan").config
     assert p["guidance"]["i_rad"] == pytest.approx(math.radians(25))
-    # Table 1's Theta0 read as a rotation vector has |Theta| = 156 deg (DESIGN 9).
+    # Table 1's Theta0 read as a rotation vector has |Theta| = 156 deg (docs/design.md section 9).
     assert np.degrees(np.linalg.norm(p["initial"]["rotation_vector_rad"])) == pytest.approx(155.88, abs=0.01)
 
 

@@ -1,4 +1,4 @@
-/* The Bennu hover of the paper's Table 2 (DESIGN.md section 9 values; the hover point on the start's side)
+/* The Bennu hover of the paper's Table 2 (docs/design.md section 9 values; the hover point on the start's side)
  * as tse3gnc C configurations, and the summary figures both example programs print. Pure C99. */
 #ifndef TSE3GNC_EXAMPLE_BENNU_H
 #define TSE3GNC_EXAMPLE_BENNU_H

@@ -3,8 +3,8 @@
 // kept Euclidean.
 //
 // State. The same State (R, r, omega, v) as Tse3Model, read as the extended pose X = (R, r, u) with the
-// inertial velocity u = R v, and omega. Error xi = [Theta, rho, d_omega, nu] (DESIGN ordering: rotation,
-// translation, angular rate, linear velocity) of the retraction
+// inertial velocity u = R v, and omega. Error xi = [Theta, rho, d_omega, nu] (docs/design.md section 2
+// ordering: rotation, translation, angular rate, linear velocity) of the retraction
 //   phi(x, xi) = (R E, r + R J rho, omega + d_omega, v'),  E = exp(Theta^), J = J_l(Theta),
 //   u' = u + R J nu, so v' = R'^T u' = E^T (v + J nu)          (X' = X exp_SE2(3)([Theta, rho, nu]))
 // and its inverse phi^-1(x_hat, x) = [log(E); J^-1 R_hat^T (r - r_hat); omega - omega_hat; J^-1 (E v -

@@ -1,7 +1,7 @@
-// Measurement models of the TSE(3) filter (DESIGN.md section 5): a measurement is a 12-vector z, the model
-// h(x), a composition z (+) d that applies a tangent perturbation d (noise zeta or a constant bias b) and the
-// residual z_meas (-) z_pred, its inverse: residual(compose(z, d), z) = d. Residuals are formed through the
-// group, so no component wraps when the rotation angle passes pi.
+// Measurement models of the TSE(3) filter (docs/design.md section 5): a measurement is a 12-vector z, the
+// model h(x), a composition z (+) d that applies a tangent perturbation d (noise zeta or a constant bias b)
+// and the residual z_meas (-) z_pred, its inverse: residual(compose(z, d), z) = d. Residuals are formed
+// through the group, so no component wraps when the rotation angle passes pi.
 //
 //  pose (default):  z = [Theta_m; r_m; omega_m; v_m], Theta_m the rotation vector of R_m = R exp(zeta_Theta^)
 //                   (a star tracker: a rotation), r_m = r + zeta_r in N, omega, v in S plus additive noise.

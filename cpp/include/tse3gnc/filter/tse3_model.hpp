@@ -1,4 +1,4 @@
-// The TSE(3) model of the navigation filter (DESIGN.md sections 5-6): state x = (g, V), 12-dimensional
+// The TSE(3) model of the navigation filter (docs/design.md sections 5-6): state x = (g, V), 12-dimensional
 // tangent ordered [Theta, rho, omega, v] as the retraction
 //   phi(x, xi) = (g exp(xi_g^), V + xi_V),   phi^-1(x_hat, x) = [log(g_hat^-1 g); V - V_hat]
 // (the paper's Eq. 35-36; Eq. 36 has V_hat - V, which flips the pose-velocity cross-covariance).
@@ -51,8 +51,9 @@ struct Tse3Model {
   RigidBody<S> body{};
   Field field{};
   S spin_rate = S(0);
-  /// Default chosen by measurement (docs/design.md section 5): on Bennu's tumbling state over 0.1 s one RK4 step errs by
-  /// ~1e-6 rad, one LGVI step by ~4e-3 rad (above the process noise); the LGVI is for long truth runs.
+  /// Default chosen by measurement (docs/design.md section 5): on Bennu's tumbling state over 0.1 s one RK4
+  /// step errs by ~1e-6 rad, one LGVI step by ~4e-3 rad (above the process noise); the LGVI is for long truth
+  /// runs.
   dynamics::Method method = dynamics::Method::rkmk4;
   int substeps = 1;
   Measurement measurement = Measurement::pose;

@@ -32,7 +32,7 @@ struct noise_is_retraction : std::false_type {};
 template <class M>
 struct noise_is_retraction<M, std::enable_if_t<M::noise_is_retraction>> : std::bool_constant<M::N == M::Q> {};
 
-/// Weights of one sigma set of dimension n and spread alpha (Eq. 34; DESIGN 6).
+/// Weights of one sigma set of dimension n and spread alpha (Eq. 34; docs/design.md section 6).
 template <class S>
 struct SigmaWeights {
   S lambda{}, sqrt_n_lambda{}, wj{}, wm0{}, wc0{};
@@ -58,6 +58,8 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   friend Core;
 
  public:
+  using Core::N;
+  using Core::Q;
   using typename Core::MatM;
   using typename Core::MatN;
   using typename Core::MatQ;
@@ -66,8 +68,6 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   using typename Core::State;
   using typename Core::VecN;
   using typename Core::VecQ;
-  using Core::N;
-  using Core::Q;
   static constexpr bool joseph = false;  ///< P = P - K P_zz K^T (filter_core.hpp)
 
   Ukf(const Model& model, const State& x0, const MatN& P0, const MatQ& Qn, const MatM& Rn,

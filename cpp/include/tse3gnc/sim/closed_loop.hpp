@@ -1,4 +1,4 @@
-// The closed loop (DESIGN.md section 8): truth, sensors, filter, guidance and control at their rates.
+// The closed loop (docs/design.md section 8): truth, sensors, filter, guidance and control at their rates.
 //
 //   truth       LGVI at truth_dt with the extended-body gravity wrench of the true field and the true body,
 //               the small body spinning; optional process noise on the right once per filter step.
