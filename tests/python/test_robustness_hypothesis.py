@@ -613,12 +613,23 @@ def test_dynamics_propagate(x: Any, dt: Any, steps: int, method: str, wrench: An
 Q0 = np.repeat([1e-3, 1.0, 1e-2, 10.0], 3) ** 2
 R0 = np.repeat([0.5, 100.0, 0.2, 200.0], 3) ** 2
 X0 = (np.eye(3), np.array([1600.0, -1300.0, -1000.0]), np.array([2.0, 1.0, 1.7]), np.array([0.1, 0.0, 0.0]))
+
+
 def _filter_from_parts(cls: Any) -> Callable[..., Any]:
     """cls(Tse3Model(body, field, spin_rate), x0, P0, Q, R, options) from the flat arguments the checks
     name (alpha only for the UKF; every error names the flat argument)."""
 
-    def make(body: Any, field: Any, spin_rate: Any, Q: Any, R: Any, x0: Any, P0: Any, alpha: Any = 1e-3,
-             gate: Any = None) -> Any:
+    def make(
+        body: Any,
+        field: Any,
+        spin_rate: Any,
+        Q: Any,
+        R: Any,
+        x0: Any,
+        P0: Any,
+        alpha: Any = 1e-3,
+        gate: Any = None,
+    ) -> Any:
         model = tfilter.Tse3Model(body, field, spin_rate)
         opt = tfilter.UkfOptions(alpha, gate) if cls is tfilter.Ukf else tfilter.FilterOptions(gate)
         return cls(model, x0, P0, Q, R, opt)
