@@ -1,124 +1,77 @@
-"""Adapter from today's campaign folder (tse3gnc.montecarlo: manifest.json, runs/run_NNNNNN.npz) to the two
-Datasets the campaign report takes (tse3gnc.view_report documents them), and the replay of one run.
-
-This is the only module of the viewer that knows the folder format: when the campaign store (xarray
-Datasets along ``run`` and ``time``) replaces it, ``datasets`` becomes a call to the store and ``replay``
-to its run function.
+"""The viewer's side of a campaign store (tse3gnc.campaign): its two Datasets for the report page, and the
+replay of one run in full for its view. The store's layout is tse3gnc.campaign's (see its docstring).
 """
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from .results import SUMMARY_KEYS
 from .view_data import RunData, from_arrays
 
 __all__ = ["datasets", "replay", "is_campaign"]
 
-_SCALARS = [
-    k
-    for k in SUMMARY_KEYS
-    if k not in ("scenario", "seed", "nav", "est_rms", "termination", "collided", "wall_s")
-]
-
 
 def is_campaign(path: str | Path) -> bool:
-    return (Path(path) / "manifest.json").is_file()
+    """A campaign folder (holding campaign.zarr), a .zarr store or a URL (checked when opened)."""
+    from .campaign.storage import store_url
+
+    s = str(path)
+    return ("://" in s and not s.startswith("file://")) or Path(store_url(s).removeprefix("file://")).is_dir()
 
 
-def _num(x: Any) -> float:
-    if x is None or isinstance(x, str):
-        return math.nan
-    return float(x)
+def datasets(out: str | Path) -> tuple[Any, Any]:
+    """(runs, stats) of a campaign: tse3gnc.campaign.open_campaign (a missing store is a ValueError)."""
+    from .campaign import open_campaign
+
+    return open_campaign(out)
 
 
-def datasets(folder: str | Path) -> tuple[Any, Any]:
-    """(runs, stats) of a campaign folder: per-run scalars and dispersed parameters along ``run``; the
-    across-run statistics of tse3gnc.montecarlo.campaign_statistics along ``time``."""
-    import xarray as xr
-
-    from .montecarlo import campaign_statistics, finished_runs
-
-    folder = Path(folder)
-    if not is_campaign(folder):
-        raise ValueError(f"campaign {str(folder)!r}: expected a campaign folder holding manifest.json")
-    summary, st = campaign_statistics(folder, figures=False)
-    files = sorted(finished_runs(folder).items())
-    rows: dict[str, list[Any]] = {k: [] for k in _SCALARS + ["collided", "completed"]}
-    disp: dict[str, list[np.ndarray]] = {}
-    for _, p in files:
-        with np.load(p, allow_pickle=False) as f:
-            s = json.loads(str(f["summary"]))
-            for k in f.files:
-                if k.startswith("disp_"):
-                    disp.setdefault(k, []).append(np.asarray(f[k], float))
-        for k in _SCALARS:
-            rows[k].append(_num(s.get(k)))
-        rows["collided"].append(bool(s.get("collided", False)))
-        rows["completed"].append(s.get("termination", "completed") == "completed")
-    runs = xr.Dataset(coords={"run": [i for i, _ in files], "axis": ["x", "y", "z"]})
-    for k, v in rows.items():
-        runs[k] = ("run", np.asarray(v))
-    for k, v in disp.items():
-        a = np.stack(v)
-        runs[k] = (("run",) if a.ndim == 1 else ("run", "axis"), a)
-    t = np.asarray(st["t"], float)
-    stats = xr.Dataset(coords={"time": t, "quantile": [0.05, 0.5, 0.95]})
-    for k, v in st.items():
-        v = np.asarray(v)
-        if k == "t":
-            continue
-        if v.ndim == 1 and len(v) == len(t):
-            stats[k] = ("time", v)
-        elif v.shape == (3, len(t)):
-            stats[k] = (("quantile", "time"), v)
-    for k in ("scenario", "seed", "nav", "runs", "nees_dof", "nis_dof", "band_level"):
-        if summary.get(k) is not None:
-            stats.attrs[k] = summary[k]
-    return runs, stats
-
-
-def replay(folder: str | Path, index: int) -> RunData:
-    """Run `index` of a campaign again, in full (its seed and dispersions from the manifest): for its view."""
-    from . import dispersions
-    from .montecarlo import _closed_loop, config_hash, finished_runs, run_seed  # the store's, once it exists
-    from .results import summarize
-    from .run import sim_config
+def _scenario(manifest: dict[str, Any], where: str) -> Any:
+    """The campaign's scenario (its file if still there, else the built-in name), as the campaign ran it."""
+    from .campaign import config_hash
     from .scenario import Scenario
 
-    folder = Path(folder)
-    if not is_campaign(folder):
-        raise ValueError(f"campaign {str(folder)!r}: expected a campaign folder holding manifest.json")
-    m = json.loads((folder / "manifest.json").read_text())
-    done = finished_runs(folder)
-    if index not in done:
-        raise ValueError(
-            f"argument 'run': {index} is not a finished run of {folder} (it has {len(done)} runs)"
-        )
-    with np.load(done[index], allow_pickle=False) as f:
-        want = json.loads(str(f["summary"]))
-    src = m.get("source")
-    scenario = Scenario.load(src if src and src != "<dict>" and Path(src).is_file() else m["scenario"])
-    if config_hash(scenario) != m["config_hash"]:
-        raise ValueError(
-            f"run {index} of {folder} cannot be replayed: scenario {scenario.source} is not the one the "
-            "campaign ran (its configuration hash differs; a modified scenario must be given as a file)"
-        )
-    sim_seed, rng = run_seed(int(m["seed"]), int(index))
-    cfg = sim_config(scenario, seed=sim_seed, nav=m["nav"], filter=want.get("filter"))
-    cfg = dispersions.apply(cfg, dispersions.draw(scenario.config.get("dispersions"), rng), rng)
-    data = _closed_loop(cfg)
+    src = manifest.get("source")
+    base = Scenario.load(src if src and src != "<dict>" and Path(src).is_file() else manifest["scenario"])
+    base = base.with_overrides(filter={"type": manifest["filter"]})
+    # the campaign's retention argument, if it overrode the scenario's, is part of its configuration hash
+    for s in (base, base.with_overrides(dispersions={"retention": manifest["retention"]})):
+        if config_hash(s) == manifest["config_hash"]:
+            return s
+    raise ValueError(
+        f"{where} cannot be replayed: scenario {base.source} is not the one the campaign ran (its "
+        "configuration hash differs; a modified scenario must be given as a file)"
+    )
+
+
+def replay(out: str | Path, index: int) -> RunData:
+    """Run `index` of a campaign again, in full (its seed and dispersions from the store's manifest), for
+    its view; it must reproduce the stored summary (its sim_seed and mean NIS)."""
+    import numpy as np
+
+    from .campaign import closed_loop, run_config
+    from .results import summarize
+
+    runs, _ = datasets(out)
+    done = np.asarray(runs["run"].values, int)
+    if int(index) not in done:
+        raise ValueError(f"argument 'run': {index} is not a finished run of {out} (it has {len(done)} runs)")
+    row = runs.sel(run=int(index))
+    m = runs.attrs["manifest"]
+    scenario = _scenario(m, f"run {index} of {out}")
+    cfg, _, sim_seed = run_config(scenario, int(m["seed"]), int(index), m["nav"])
+    if sim_seed != int(row["sim_seed"].values):
+        raise ValueError(f"run {index} of {out}: seed {sim_seed} here, {int(row['sim_seed'])} in the store")
+    data = closed_loop(cfg)
     summary = summarize(data, scenario.name, sim_seed, m["nav"])
     summary.update(run=int(index), filter=cfg["filter"])
-    got, had = summary.get("mean_nis"), want.get("mean_nis")
-    if (got is None) != (had is None) or (got is not None and not math.isclose(got, had, rel_tol=1e-6)):
+    got, had = summary.get("mean_nis"), float(row["mean_nis"].values)
+    same = math.isnan(had) if got is None else math.isclose(got, had, rel_tol=1e-6)
+    if not same:
         raise ValueError(
-            f"run {index} of {folder} does not replay (mean NIS {got} here, {had} in its file): the "
+            f"run {index} of {out} does not replay (mean NIS {got} here, {had} in the store): the "
             "scenario file or the code changed since the campaign ran"
         )
     return from_arrays(data, summary)

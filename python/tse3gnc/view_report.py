@@ -1,22 +1,15 @@
-"""The campaign report: one self-contained HTML page for a Monte Carlo campaign, built from two xarray
-Datasets (the campaign store's; tse3gnc.view_campaign makes them from a campaign folder).
+"""The campaign report: one self-contained HTML page for a Monte Carlo campaign, built from the two xarray
+Datasets of its store (tse3gnc.campaign.open_campaign; their variables: tse3gnc.campaign's docstring).
 
-``runs``: dimension ``run`` (coordinate: the run index), one row per finished run:
+``runs``, along ``run``: the outcomes (OUTCOMES, those present), and the dispersed parameters: every other
+variable along ``run`` alone (or ``run`` and one ``<name>_axis``) that is not bookkeeping
+(tse3gnc.campaign.simulate.BOOKKEEPING) and varies across the runs; a vector is plotted as its norm, or per
+axis for factors around 1. ``runs.attrs["manifest"]``: scenario, seed, nav, filter.
 
-- outcomes, the run summary's scalars (tse3gnc.results.SUMMARY_KEYS; never = NaN): ``t_pos_5pct_s``,
-  ``pos_err_late_rms_m``, ``att_err_late_rms_deg``, ``mean_nees``, ``mean_nis``, ``delta_v_mps``, ... (those
-  present are plotted, see OUTCOMES);
-- dispersed parameters, every variable named ``disp_<name>``: (run,) for a factor (``disp_mass``,
-  ``disp_mu``, ...), (run, axis) for a vector draw (``disp_dr``, ``disp_inertia``, ...; plotted as its
-  norm, or per axis for factors around 1); those that do not vary are left out.
-
-``stats``: dimension ``time`` (coordinate: t [s]):
-
-- ``nees_mean``, ``nees_lo``, ``nees_hi``, ``nis_mean``, ``nis_lo``, ``nis_hi``: the across-run mean and its
-  chi-square acceptance band (optional: absent without a filter);
-- ``pos_err``, ``att_err``, ``est_pos_err``, ``est_att_err``: dimensions (quantile, time), quantile
-  coordinate (0.05, 0.5, 0.95): the error envelopes;
-- attributes ``scenario``, ``seed``, ``nav``, ``runs``, ``nees_dof``, ``nis_dof``, ``band_level``.
+``stats``, along ``time``: ``nees_mean`` and ``nis_mean`` with their chi-square 95 % band of the mean
+(``nees_band_lo``, ``nees_band_hi``, ...); for the errors ``pos_err``, ``att_err``, ``est_pos_err``,
+``est_att_err``: ``S_mean`` with ``[S_lo, S_hi]`` (mean -+ 1.96 sd, clipped) and ``[S_min, S_max]`` (the
+envelope); attributes ``nees_dof``, ``nis_dof``, ``band_level``.
 
 Each point of a scatter plot has the run index in its hover label; clicking it (or the run's row in the
 table) shows the command that draws that run's view, ``tse3gnc view CAMPAIGN --run I``, and opens the view
@@ -50,24 +43,41 @@ _ENVELOPES = {
     "est_pos_err": "estimation position error [m]",
     "est_att_err": "estimation attitude error [deg]",
 }
+_PARTS = ("mean", "lo", "hi", "min", "max")
 
 
 def parameters(runs: Any) -> dict[str, np.ndarray]:
     """The dispersed parameters that vary across the runs, as label -> (run,) values."""
+    from .campaign.simulate import BOOKKEEPING, SCALARS
+
+    skip = set(BOOKKEEPING) | set(SCALARS) | set(OUTCOMES)
     out: dict[str, np.ndarray] = {}
-    for name in sorted(str(v) for v in runs.data_vars if str(v).startswith("disp_")):
+    for name in sorted(str(v) for v in runs.data_vars):
+        dims = runs[name].dims
+        along_run = dims == ("run",) or (len(dims) == 2 and dims[0] == "run" and dims[1].endswith("_axis"))
+        if name in skip or name.startswith("est_rms_") or not along_run:
+            continue
         x = np.asarray(runs[name].values, float)
-        base = name[len("disp_") :]
         if x.ndim == 1:
-            cols = {base: x}
+            cols = {name: x}
         elif np.allclose(np.nanmedian(x), 1.0, atol=0.5):  # factors around 1, one per axis
-            cols = {f"{base}[{j}]": x[:, j] for j in range(x.shape[1])}
+            cols = {f"{name}[{j}]": x[:, j] for j in range(x.shape[1])}
         else:
-            cols = {f"|{base}|": np.linalg.norm(x.reshape(len(x), -1), axis=1)}
+            cols = {f"|{name}|": np.linalg.norm(x, axis=1)}
         for label, v in cols.items():
             if np.isfinite(v).any() and float(np.nanmax(v) - np.nanmin(v)) > 0.0:
                 out[label] = v
     return out
+
+
+def _band(fig: Any, t: np.ndarray, lo: np.ndarray, hi: np.ndarray, color: str, name: str, rc: tuple) -> None:
+    import plotly.graph_objects as go
+
+    fig.add_trace(go.Scatter(x=t, y=hi, line={"width": 0}, showlegend=False, hoverinfo="skip"), *rc)
+    fig.add_trace(
+        go.Scatter(x=t, y=lo, fill="tonexty", fillcolor=color, line={"width": 0}, name=name,
+                   showlegend=name is not None, hoverinfo="skip"), *rc,
+    )  # fmt: skip
 
 
 def _time_figure(stats: Any) -> Any:
@@ -75,45 +85,37 @@ def _time_figure(stats: Any) -> Any:
     from plotly.subplots import make_subplots
 
     t = np.asarray(stats["time"].values, float)
-    has = [n for n in ("nees", "nis") if f"{n}_mean" in stats]
-    env = [k for k in _ENVELOPES if k in stats]
-    titles = [
-        f"{n.upper()}: mean over runs, {100 * float(stats.attrs.get('band_level', 0.95)):.0f} % band"
-        for n in has
+    has = [
+        n for n in ("nees", "nis") if f"{n}_mean" in stats and np.isfinite(stats[f"{n}_mean"].values).any()
     ]
-    titles += [_ENVELOPES[k] + ": median, 5-95 %" for k in env]
+    env = [k for k in _ENVELOPES if f"{k}_mean" in stats]
+    level = 100 * float(stats.attrs.get("band_level", 0.95))
+    titles = [f"{n.upper()}: mean over runs, chi-square {level:.0f} % band" for n in has]
+    titles += [_ENVELOPES[k] + f": mean, {level:.0f} % band, min-max" for k in env]
     rows = (len(titles) + 1) // 2
     fig = make_subplots(rows=rows, cols=2, subplot_titles=titles, vertical_spacing=0.12 / max(rows, 1) * 2)
-    pos = 0
-    for n in has:
-        r, c = pos // 2 + 1, pos % 2 + 1
+    for pos, n in enumerate(has):
+        rc = (pos // 2 + 1, pos % 2 + 1)
         dof = stats.attrs.get(f"{n}_dof", "")
-        lo, hi, m = (np.asarray(stats[f"{n}_{p}"].values, float) for p in ("lo", "hi", "mean"))
-        fig.add_trace(go.Scatter(x=t, y=hi, line={"width": 0}, showlegend=False, hoverinfo="skip"), r, c)
+        lo, hi, m = (np.asarray(stats[f"{n}_{p}"].values, float) for p in ("band_lo", "band_hi", "mean"))
+        _band(fig, t, lo, hi, "rgba(44,160,44,0.3)", f"{n.upper()} band ({dof} dof)", rc)
         fig.add_trace(
-            go.Scatter(x=t, y=lo, fill="tonexty", fillcolor="rgba(44,160,44,0.3)", line={"width": 0},
-                       name=f"{n.upper()} band ({dof} dof)", hoverinfo="skip"), r, c,
-        )  # fmt: skip
-        fig.add_trace(
-            go.Scatter(x=t, y=m, line={"color": "#1f77b4", "width": 1}, name=f"mean {n.upper()}"), r, c
+            go.Scatter(x=t, y=m, line={"color": "#1f77b4", "width": 1}, name=f"mean {n.upper()}"), *rc
         )
-        fig.update_yaxes(type="log", row=r, col=c)
-        pos += 1
-    for k in env:
-        r, c = pos // 2 + 1, pos % 2 + 1
-        q = np.maximum(np.asarray(stats[k].values, float), 1e-12)
-        fig.add_trace(go.Scatter(x=t, y=q[2], line={"width": 0}, showlegend=False, hoverinfo="skip"), r, c)
+        fig.update_yaxes(type="log", row=rc[0], col=rc[1])
+    for pos, k in enumerate(env, start=len(has)):
+        rc = (pos // 2 + 1, pos % 2 + 1)
+        v = {p: np.maximum(np.asarray(stats[f"{k}_{p}"].values, float), 1e-12) for p in _PARTS}
+        first = pos == len(has)
+        _band(fig, t, v["min"], v["max"], "rgba(31,119,180,0.12)", "min-max" if first else None, rc)
+        _band(fig, t, v["lo"], v["hi"], "rgba(31,119,180,0.35)", "mean -+ 1.96 sd" if first else None, rc)
         fig.add_trace(
-            go.Scatter(x=t, y=q[0], fill="tonexty", fillcolor="rgba(31,119,180,0.3)", line={"width": 0},
-                       name="5-95 %", showlegend=pos == len(has), hoverinfo="skip"), r, c,
-        )  # fmt: skip
-        fig.add_trace(
-            go.Scatter(x=t, y=q[1], line={"color": "#1f77b4", "width": 1}, name="median", showlegend=False),
-            r,
-            c,
+            go.Scatter(
+                x=t, y=v["mean"], line={"color": "#1f77b4", "width": 1}, name="mean", showlegend=first
+            ),
+            *rc,
         )
-        fig.update_yaxes(type="log", row=r, col=c)
-        pos += 1
+        fig.update_yaxes(type="log", row=rc[0], col=rc[1])
     fig.update_xaxes(title_text="t [s]")
     fig.update_layout(height=300 * rows, margin={"t": 40, "b": 40, "l": 60, "r": 20})
     return fig
@@ -195,9 +197,11 @@ def write_report(
     """Write the report page; `campaign` is the folder named in the view commands."""
     views = views or {}
     figs = build_figures(runs, stats)
-    a = stats.attrs
-    n_runs = a.get("runs", runs.sizes["run"])
-    title = f"{a.get('scenario')}: {n_runs} runs (seed {a.get('seed')}, nav {a.get('nav')})"
+    m = runs.attrs.get("manifest", {})
+    title = (
+        f"{m.get('scenario')}: {runs.sizes['run']} runs (seed {m.get('seed')}, nav {m.get('nav')}, "
+        f"filter {m.get('filter')})"
+    )
     cmd = f"tse3gnc view {campaign} --run {{run}}"
     rows = []
     idx = np.asarray(runs["run"].values, int)

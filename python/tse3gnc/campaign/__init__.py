@@ -2,7 +2,9 @@
 
 ``montecarlo(scenario, runs, ...)`` (also ``tse3gnc.montecarlo``) runs or resumes a campaign;
 ``open_campaign(out)`` opens its store as two xarray Datasets; ``report(out)`` re-derives its summary and
-figures without re-running (``tse3gnc report OUT``). The modules form a one-way graph::
+figures without re-running (``tse3gnc report OUT``). ``simulate(scenario, seed, i)`` is run i (its row and
+series); ``run_config`` and ``closed_loop`` are its two halves, for a replay of run i in full (the viewer).
+The modules form a one-way graph::
 
     seeds, moments -> simulate -> storage -> statistics -> figures -> report -> execution -> driver
 
@@ -49,7 +51,7 @@ from .driver import montecarlo
 from .moments import Moments
 from .report import open_campaign, report
 from .seeds import run_seed
-from .simulate import simulate
+from .simulate import closed_loop, run_config, simulate
 from .statistics import consistency
 from .storage import CampaignError, config_hash
 
@@ -61,6 +63,8 @@ __all__ = [
     "Moments",
     "run_seed",
     "simulate",
+    "run_config",
+    "closed_loop",
     "consistency",
     "config_hash",
 ]

@@ -23,7 +23,10 @@ from ..scenario import Scenario
 from .moments import Moments
 from .seeds import run_seed
 
-__all__ = ["SERIES", "VECTORS", "SCALARS", "Grid", "resolve_nav", "simulate", "run_batch", "BatchResult"]
+__all__ = [
+    "SERIES", "VECTORS", "SCALARS", "BOOKKEEPING", "Grid", "resolve_nav", "run_config", "closed_loop",
+    "simulate", "run_batch", "BatchResult",
+]  # fmt: skip
 
 #: Per-time-step series of a run: (K,) each, and (K, 12) for the estimation error and the filter sigma.
 SERIES = ("pos_err", "att_err", "est_pos_err", "est_att_err", "nees", "nis", "force", "torque")
@@ -37,6 +40,11 @@ SCALARS = (
 )  # fmt: skip
 EST_RMS = ("theta_deg", "r_m", "omega_dps", "v_mps")
 RETENTION = ("summary", "decimated", "full")
+#: The other per-run variables that are neither outcomes nor dispersed values (store_s: added by the store).
+BOOKKEEPING = (
+    "run", "sim_seed", "completed", "collided", "nis_dof", "samples", "setup_s", "loop_s", "post_s",
+    "worker_s", "store_s", "loop_cpu_s", "cpu_s",
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -73,7 +81,7 @@ class Grid:
         return Moments(fields, extrema=SERIES)
 
 
-def _closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
+def closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
     """The C++ closed loop for one config, post-processed as run.run does."""
     from .. import _core
 
@@ -93,6 +101,23 @@ def _num(x: Any) -> float:
     return math.nan if x is None else float(x)
 
 
+def run_config(
+    scenario: Scenario,
+    seed: int,
+    index: int,
+    nav: str | None = None,
+    paths: list[dispersions.Entry] | None = None,
+) -> tuple[dict[str, Any], dispersions.Draw, int]:
+    """(closed-loop config, dispersion draw, simulation seed) of run `index` with master seed `seed`."""
+    if paths is None:
+        paths = dispersions.entries(scenario)
+    sim_seed, rng = run_seed(seed, index)
+    d = dispersions.draw(scenario.config.get("dispersions"), rng, paths)
+    dispersed = dispersions.apply_paths(scenario, d["paths"])
+    cfg = dispersions.apply(sim_config(dispersed, seed=sim_seed, nav=resolve_nav(scenario, nav)), d)
+    return cfg, d, sim_seed
+
+
 def simulate(
     scenario: Scenario,
     seed: int,
@@ -107,12 +132,9 @@ def simulate(
     if paths is None:
         paths = dispersions.entries(scenario)
     nav = resolve_nav(scenario, nav)
-    sim_seed, rng = run_seed(seed, index)
-    d = dispersions.draw(scenario.config.get("dispersions"), rng, paths)
-    dispersed = dispersions.apply_paths(scenario, d["paths"])
-    cfg = dispersions.apply(sim_config(dispersed, seed=sim_seed, nav=nav), d)
+    cfg, d, sim_seed = run_config(scenario, seed, index, nav, paths)
     t1, c1 = time.perf_counter(), time.thread_time()
-    data = _closed_loop(cfg)
+    data = closed_loop(cfg)
     t2, c2 = time.perf_counter(), time.thread_time()
     s = summarize(data, scenario.name, sim_seed, nav)
     err = np.asarray(data["err"], dtype=float)
