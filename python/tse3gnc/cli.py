@@ -96,13 +96,11 @@ def _cmd_mc(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    if args.html:
-        return _cmd_report_html(args)
     from .campaign import report
 
     summary = report(args.store, figures=not args.no_figures)
     print(json.dumps(summary, indent=2))
-    return 0
+    return _cmd_report_html(args) if args.html else 0
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -153,7 +151,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
     src = Path(args.run_path)
     if args.run is not None:
         if not is_campaign(src):
-            raise ValueError(f"--run {args.run}: {src} is not a campaign folder (manifest.json)")
+            raise ValueError(f"--run {args.run}: {src} is not a campaign (a folder holding campaign.zarr)")
         run = replay(src, args.run)
         out = Path(args.out or src / "views" / f"run_{args.run:06d}.html")
     else:
@@ -185,11 +183,12 @@ def _cmd_report_html(args: argparse.Namespace) -> int:
     from .view_page import write_view
     from .view_report import write_report
 
-    folder = Path(args.store)
-    runs, stats = datasets(folder)
-    if not args.html:
-        print(runs.drop_dims("axis", errors="ignore").to_dataframe().describe().T.to_string())
-        return 0
+    store = str(args.store).rstrip("/")
+    if "://" in store and args.out is None:
+        raise ValueError(f"--html of {store}: give the local HTML file with -o/--out")
+    folder = Path(store).parent if store.endswith(".zarr") else Path(store)  # where the page goes
+    runs, stats = datasets(store)
+    out = Path(args.out or folder / "report.html")
     views: dict[int, str] = {}
     if args.views:  # the slowest to converge (never first), re-run in full for their views
         t5 = [
@@ -197,10 +196,9 @@ def _cmd_report_html(args: argparse.Namespace) -> int:
             for x, i in zip(runs["t_pos_5pct_s"].values, runs["run"].values, strict=True)
         ]
         for _, i in sorted(t5, reverse=True)[: args.views]:
-            write_view(replay(folder, i), folder / "views" / f"run_{i:06d}.html")
+            write_view(replay(store, i), out.parent / "views" / f"run_{i:06d}.html")
             views[i] = f"views/run_{i:06d}.html"
-    out = Path(args.out or folder / "report.html")
-    write_report(runs, stats, out, campaign=str(folder), views={k: str(Path(v)) for k, v in views.items()})
+    write_report(runs, stats, out, campaign=store, views={k: str(Path(v)) for k, v in views.items()})
     print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB{f', {len(views)} views' if views else ''})")
     return 0
 

@@ -5,7 +5,6 @@ equation, the saved file's round trip)."""
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 
@@ -157,29 +156,33 @@ def test_index_links_every_case(short_run, tmp_path):
 
 
 def test_report_page_from_a_campaign(tmp_path):
-    from tse3gnc.montecarlo import finished_runs, montecarlo
+    from tse3gnc.campaign import montecarlo, simulate
+    from tse3gnc.scenario import Scenario
     from tse3gnc.view_campaign import datasets, replay
     from tse3gnc.view_report import parameters, write_report
 
     toml = tmp_path / "b.toml"
     text = (ROOT / "scenarios" / "bennu.toml").read_text().replace("duration_s = 300.0", "duration_s = 10.0")
     toml.write_text(text + "\n[dispersions]\nsigma_r_m = 20.0\nmu_rel = 0.1\n")
-    montecarlo(str(toml), runs=4, workers=0, out=tmp_path / "mc", progress=False, figures=False)
+    montecarlo(str(toml), runs=4, workers=0, out=tmp_path / "mc", seed=3, progress=False, figures=False)
     runs, stats = datasets(tmp_path / "mc")
     assert list(runs["run"].values) == [0, 1, 2, 3]
-    assert set(parameters(runs)) == {"|dr|", "mu"}  # the two dispersed ones; the others do not vary
-    files = finished_runs(tmp_path / "mc")
-    want = json.loads(str(np.load(files[2])["summary"]))["t_pos_5pct_s"]
-    assert runs["t_pos_5pct_s"].sel(run=2).item() == pytest.approx(
-        want if want is not None else np.nan, nan_ok=True
-    )
+    assert set(parameters(runs)) == {"|dr_m|", "mu_scale"}  # the two dispersed ones; the others do not vary
+    row, _ = simulate(Scenario.load(toml), 3, 2)  # run 2 again, outside the campaign
+    want = row["t_pos_5pct_s"]
+    assert runs["t_pos_5pct_s"].sel(run=2).item() == pytest.approx(want, nan_ok=True)
+    assert runs["dr_m"].sel(run=2).values == pytest.approx(row["dr_m"])
     out = write_report(runs, stats, tmp_path / "mc" / "report.html", campaign="mc")
     page = _outside_plotlyjs(out.read_text())
     assert "tse3gnc view mc --run 3" in page and "run %{customdata}" in page
     assert not re.search(r"https?://", page)
-    # A run's view command replays it exactly (same summary as in its file).
+    # A run's view command replays it exactly (same summary as in the store).
     rd = replay(tmp_path / "mc", 2)
-    assert rd.summary["t_pos_5pct_s"] == want
+    assert rd.summary["t_pos_5pct_s"] == pytest.approx(want, nan_ok=True) or (
+        rd.summary["t_pos_5pct_s"] is None and np.isnan(want)
+    )
+    with pytest.raises(ValueError, match="not a finished run"):
+        replay(tmp_path / "mc", 4)
 
 
 def test_cli_view_and_plot_from_a_saved_run(short_run, tmp_path, capsys):
@@ -194,4 +197,4 @@ def test_cli_view_and_plot_from_a_saved_run(short_run, tmp_path, capsys):
     rd = view_data.load(tmp_path / "r")
     assert ("control.png" in made) == ("u" not in rd.missing)
     assert main(["view", str(tmp_path / "r"), "--run", "3"]) == 2  # not a campaign: a clear error
-    assert "not a campaign folder" in capsys.readouterr().err
+    assert "not a campaign" in capsys.readouterr().err
