@@ -195,6 +195,7 @@ def postprocess(raw: dict[str, Any], cfg: dict[str, Any]) -> dict[str, np.ndarra
     meas = data["meas"]
     data["meas_theta"], data["meas_r"] = meas[:, 0:3], meas[:, 3:6]
     data["meas_omega"], data["meas_v"] = meas[:, 6:9], meas[:, 9:12]
+    data["moment"], data["force"] = data["u"][:, 0:3], data["u"][:, 3:6]  # kept in run.nc (time x axis)
     data["mass"] = np.asarray(cfg["mass"])
     data["semi_axes"] = np.asarray([cfg["gravity"]["a"], cfg["gravity"]["b"], cfg["gravity"]["c"]])
     data["mode"] = np.asarray(cfg["guidance_mode"])

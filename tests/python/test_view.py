@@ -90,8 +90,9 @@ def test_saved_run_round_trip_and_recovered_fields(short_run, tmp_path):
     # The body angle recovered from r_N and r_B is the scenario's spin rate times t.
     w = Scenario.load("bennu").config["body"]["spin_rate_rps"]
     np.testing.assert_allclose(view_data.body_angle(rd.data), w * rd.data["t"], rtol=0, atol=1e-9)
-    # The wrench: from the file's moment/force if it keeps them, else reported missing (no panel, no figure).
-    assert ("u" in rd.data) != ("u" in rd.missing)
+    # The wrench: run.nc keeps moment and force, so a saved run has its control panel and figure.
+    assert "u" in rd.data and "u" not in rd.missing
+    np.testing.assert_array_equal(rd.data["u"], live.data["u"])
     with pytest.raises(ValueError, match="run.nc"):
         view_data.load(tmp_path / "nothing_here")
 
