@@ -159,7 +159,7 @@ def test_report_page_from_a_campaign(tmp_path):
     from tse3gnc.campaign import montecarlo, simulate
     from tse3gnc.scenario import Scenario
     from tse3gnc.view_campaign import datasets, replay
-    from tse3gnc.view_report import parameters, write_report
+    from tse3gnc.view_report import build_figures, parameters, write_report
 
     toml = tmp_path / "b.toml"
     text = (ROOT / "scenarios" / "bennu.toml").read_text().replace("duration_s = 300.0", "duration_s = 10.0")
@@ -172,6 +172,10 @@ def test_report_page_from_a_campaign(tmp_path):
     want = row["t_pos_5pct_s"]
     assert runs["t_pos_5pct_s"].sel(run=2).item() == pytest.approx(want, nan_ok=True)
     assert runs["dr_m"].sel(run=2).values == pytest.approx(row["dr_m"])
+    # the time figure draws the store's chi-square band of the mean NEES and the error envelopes
+    traces = {tr.name: tr for tr in build_figures(runs, stats)["time"].data if tr.name}
+    assert {"NEES band (12 dof)", "mean NEES", "min-max", "mean -+ 1.96 sd", "mean"} <= set(traces)
+    assert np.asarray(traces["NEES band (12 dof)"].y) == pytest.approx(stats["nees_band_lo"].values)
     out = write_report(runs, stats, tmp_path / "mc" / "report.html", campaign="mc")
     page = _outside_plotlyjs(out.read_text())
     assert "tse3gnc view mc --run 3" in page and "run %{customdata}" in page
