@@ -31,7 +31,7 @@ constexpr double kDeg = kPi / 180;
 using Field = gravity::Degree2<double>;
 using Model = filter::Tse3Model<double, Field>;
 
-Model bennu_model(Measurement meas = Measurement::pose) {
+[[maybe_unused]] Model bennu_model(Measurement meas = Measurement::pose) {
   Model m;
   m.body.mass = 60;
   m.body.J = Vec3<double>(4.97, 6.16, 8.37).asDiagonal();
@@ -42,7 +42,7 @@ Model bennu_model(Measurement meas = Measurement::pose) {
 }
 
 /// The paper's Table 2 initial state: the 2.8 rad/s tumble at ~2.3 km.
-State<double> bennu_x0() {
+[[maybe_unused]] State<double> bennu_x0() {
   State<double> x;
   x.R = so3::exp<double>(Vec3<double>(-30, -25, 18) * kDeg);
   x.r = Vec3<double>(1600, -1300, -1000);
@@ -52,7 +52,7 @@ State<double> bennu_x0() {
   return x;
 }
 
-State<double> random_state(std::mt19937_64& rng, double rate, double radius) {
+[[maybe_unused]] State<double> random_state(std::mt19937_64& rng, double rate, double radius) {
   std::normal_distribution<double> n01;
   auto v3 = [&] { return Vec3<double>(n01(rng), n01(rng), n01(rng)); };
   State<double> x;
@@ -63,14 +63,14 @@ State<double> random_state(std::mt19937_64& rng, double rate, double radius) {
   return x;
 }
 
-Mat12<double> diag_var(double s_th, double s_r, double s_w, double s_v) {
+[[maybe_unused]] Mat12<double> diag_var(double s_th, double s_r, double s_w, double s_v) {
   Vec12<double> d;
   d << Vec3<double>::Constant(s_th), Vec3<double>::Constant(s_r), Vec3<double>::Constant(s_w),
       Vec3<double>::Constant(s_v);
   return d.cwiseAbs2().asDiagonal();
 }
 
-Vec12<double> sample(std::mt19937_64& rng, const Mat12<double>& C) {
+[[maybe_unused]] Vec12<double> sample(std::mt19937_64& rng, const Mat12<double>& C) {
   std::normal_distribution<double> n01;
   Vec12<double> e;
   for (int i = 0; i < 12; ++i) e(i) = n01(rng);
@@ -97,13 +97,13 @@ double block_rel(const Eigen::Matrix<double, R, C>& A, const Eigen::Matrix<doubl
 const Vec12<double> kScale = (Vec12<double>() << Vec3<double>::Constant(0.05), Vec3<double>::Constant(20),
                               Vec3<double>::Constant(0.02), Vec3<double>::Constant(0.1))
                                  .finished();
-double scaled_rel(const Mat12<double>& A, const Mat12<double>& B) {
+[[maybe_unused]] double scaled_rel(const Mat12<double>& A, const Mat12<double>& B) {
   const Mat12<double> Di = kScale.cwiseInverse().asDiagonal(), D = kScale.asDiagonal();
   return (Di * (A - B) * D).cwiseAbs().maxCoeff() / (Di * B * D).cwiseAbs().maxCoeff();
 }
 
 /// Normalized difference max |D^-1 (A - B) D^-1| with D = sqrt(diag(B)).
-double normalized_diff(const Mat12<double>& A, const Mat12<double>& B) {
+[[maybe_unused]] double normalized_diff(const Mat12<double>& A, const Mat12<double>& B) {
   const Vec12<double> d = B.diagonal().cwiseSqrt().cwiseInverse();
   return (d.asDiagonal() * (A - B) * d.asDiagonal()).cwiseAbs().maxCoeff();
 }
