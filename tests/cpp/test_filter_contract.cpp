@@ -61,7 +61,7 @@ class FilterContract : public ::testing::Test {
 };
 
 using Filters = ::testing::Types<filter::Ukf<Model>, filter::Ekf<Model>, filter::Iekf<Model>>;
-TYPED_TEST_SUITE(FilterContract, Filters);
+TYPED_TEST_SUITE(FilterContract, Filters, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(FilterContract, NonFiniteOrInvalidInputIsRejectedWithTheStateUntouched) {
   TypeParam f = this->make();
