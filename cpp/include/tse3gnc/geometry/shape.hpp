@@ -21,6 +21,7 @@
 #include "tse3gnc/conventions.hpp"
 #include "tse3gnc/dynamics/gravity/mesh.hpp"
 #include "tse3gnc/geometry/ray_triangle.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 
 namespace tse3gnc::geometry {
 
@@ -42,13 +43,13 @@ class Shape {
 
   /// Checks the mesh (gravity::check_mesh: the one mesh check) and builds the BVH.
   explicit Shape(const gravity::TriMesh& mesh) : mesh_(mesh) {
-    if (mesh.faces.empty()) throw std::invalid_argument("mesh: no faces (empty mesh)");
+    if (mesh.faces.empty()) raise_invalid_argument("mesh: no faces (empty mesh)");
     gravity::check_mesh(mesh.vertices, mesh.faces);
     build();
   }
   static Shape from_file(const std::string& path) {
     const gravity::TriMesh m = gravity::read_mesh(path);
-    if (m.faces.empty()) throw std::invalid_argument("mesh file '" + path + "': no faces (empty mesh)");
+    if (m.faces.empty()) raise_invalid_argument("mesh file '" + path + "': no faces (empty mesh)");
     return Shape(m);
   }
   /// The ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 as an icosphere of 20 * 4^level faces (vertices on the
@@ -56,10 +57,10 @@ class Shape {
   static Shape ellipsoid(S a, S b, S c, int level = 4) {
     auto positive = [](S x, const char* name) {
       if (!(std::isfinite(static_cast<double>(x)) && x > S(0)))
-        throw std::invalid_argument(std::string(name) + " must be a finite number > 0");
+        raise_invalid_argument(std::string(name) + " must be a finite number > 0");
     };
     positive(a, "semi-axis a"), positive(b, "semi-axis b"), positive(c, "semi-axis c");
-    if (level < 0 || level > 8) throw std::invalid_argument("level must be in [0, 8]");
+    if (level < 0 || level > 8) raise_invalid_argument("level must be in [0, 8]");
     return Shape(gravity::ellipsoid_mesh(static_cast<double>(a), static_cast<double>(b),
                                          static_cast<double>(c), level));
   }

@@ -22,6 +22,7 @@
 #include "tse3gnc/conventions.hpp"
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/geometry/shape.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 #include "tse3gnc/lie/so3.hpp"
 #include "tse3gnc/sensors/check.hpp"
 #include "tse3gnc/sensors/landmark_map.hpp"
@@ -46,11 +47,10 @@ struct Camera {
   void validate() const {
     check::positive<S>(fx, "camera.fx (focal length, px)");
     check::positive<S>(fy, "camera.fy (focal length, px)");
-    if (width < 1) throw std::invalid_argument("camera.width must be >= 1 px, got " + std::to_string(width));
-    if (height < 1)
-      throw std::invalid_argument("camera.height must be >= 1 px, got " + std::to_string(height));
+    if (width < 1) raise_invalid_argument("camera.width must be >= 1 px, got " + std::to_string(width));
+    if (height < 1) raise_invalid_argument("camera.height must be >= 1 px, got " + std::to_string(height));
     if (!(std::isfinite(static_cast<double>(cx)) && std::isfinite(static_cast<double>(cy))))
-      throw std::invalid_argument("camera.cx, camera.cy (principal point) must be finite");
+      raise_invalid_argument("camera.cx, camera.cy (principal point) must be finite");
     check::rotation<S>(R_SC, "camera.R_SC");
     check::finite<S, 3>(t_S, "camera.t_S");
     check::positive<S>(sigma_px, "camera.sigma_px");

@@ -22,6 +22,7 @@
 
 #include "tse3gnc/conventions.hpp"
 #include "tse3gnc/geometry/shape.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 #include "tse3gnc/sensors/check.hpp"
 #include "tse3gnc/sim/random.hpp"
 
@@ -37,9 +38,9 @@ struct LandmarkMap {
 
   /// Same lengths, at least one landmark, finite positions, unit normals, distinct ids.
   void validate() const {
-    if (id.empty()) throw std::invalid_argument("landmarks: the map is empty (expected at least 1 landmark)");
+    if (id.empty()) raise_invalid_argument("landmarks: the map is empty (expected at least 1 landmark)");
     if (position.size() != id.size() || normal.size() != id.size())
-      throw std::invalid_argument("landmarks: id, position and normal must have the same length");
+      raise_invalid_argument("landmarks: id, position and normal must have the same length");
     std::unordered_map<long, size_t> seen;
     for (size_t k = 0; k < id.size(); ++k) {
       const std::string at = "landmarks[" + std::to_string(k) + "]";
@@ -47,8 +48,8 @@ struct LandmarkMap {
       check::unit<S>(normal[k], at + ".normal");
       const auto ins = seen.emplace(id[k], k);
       if (!ins.second)
-        throw std::invalid_argument(at + ".id: duplicate id " + std::to_string(id[k]) + " (also landmarks[" +
-                                    std::to_string(ins.first->second) + "])");
+        raise_invalid_argument(at + ".id: duplicate id " + std::to_string(id[k]) + " (also landmarks[" +
+                               std::to_string(ins.first->second) + "])");
     }
   }
 
@@ -57,7 +58,7 @@ struct LandmarkMap {
   /// (each next landmark is the candidate farthest from those already chosen), so they are evenly spaced.
   /// Normals are the faces' outward normals; ids 0 .. n-1.
   static LandmarkMap generate(const geometry::Shape<S>& shape, int n, std::uint64_t seed) {
-    if (n < 1) throw std::invalid_argument("landmarks.count must be >= 1, got " + std::to_string(n));
+    if (n < 1) raise_invalid_argument("landmarks.count must be >= 1, got " + std::to_string(n));
     sim::Rng rng(seed);
     const int nf = shape.face_count();
     std::vector<double> cum(static_cast<size_t>(nf));
@@ -95,7 +96,7 @@ struct LandmarkMap {
 
   static LandmarkMap read(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw std::invalid_argument("cannot open landmark file '" + path + "'");
+    if (!in) raise_invalid_argument("cannot open landmark file '" + path + "'");
     static const char* const names[7] = {"id", "x", "y", "z", "nx", "ny", "nz"};
     LandmarkMap map;
     std::unordered_map<long, int> first_line;
@@ -104,8 +105,7 @@ struct LandmarkMap {
     while (std::getline(in, line)) {
       ++lineno;
       auto fail = [&](const std::string& why) {
-        throw std::invalid_argument("landmark file '" + path + "', line " + std::to_string(lineno) + ": " +
-                                    why);
+        raise_invalid_argument("landmark file '" + path + "', line " + std::to_string(lineno) + ": " + why);
       };
       const auto hash = line.find('#');
       if (hash != std::string::npos) line.erase(hash);
@@ -135,13 +135,13 @@ struct LandmarkMap {
       map.position.push_back(Vec3<S>(static_cast<S>(v[0]), static_cast<S>(v[1]), static_cast<S>(v[2])));
       map.normal.push_back(nrm.normalized());
     }
-    if (map.id.empty()) throw std::invalid_argument("landmark file '" + path + "': no landmarks");
+    if (map.id.empty()) raise_invalid_argument("landmark file '" + path + "': no landmarks");
     return map;
   }
 
   void write(const std::string& path) const {
     std::ofstream out(path);
-    if (!out) throw std::invalid_argument("cannot write landmark file '" + path + "'");
+    if (!out) raise_invalid_argument("cannot write landmark file '" + path + "'");
     out << "# tse3gnc landmark map: id x y z nx ny nz (metres, body-fixed frame B; outward unit normal)\n";
     out.precision(17);
     for (size_t k = 0; k < id.size(); ++k)
