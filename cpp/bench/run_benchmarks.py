@@ -33,7 +33,7 @@ def machine() -> dict[str, str]:
         load = "?"
     cxx = subprocess.run(["c++", "--version"], capture_output=True, text=True).stdout.splitlines()
     return {
-        "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "date": dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         "cpu": cpu,
         "cores": str(os.cpu_count()),
         "loadavg_at_start": load,

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import copy
 import math
+import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import tomllib
 
 __all__ = ["Scenario", "ScenarioError", "scenario_dir", "list_scenarios"]
 
