@@ -274,11 +274,18 @@ struct tse3gnc_sim {
 };
 
 namespace {
+/// The loop at p, or nullptr if p is null, misaligned for a loop, or not a loop (no magic): checked in that
+/// order, so a stray pointer is never dereferenced as a misaligned loop.
+bool aligned_for_loop(const void* p) {
+  return p && reinterpret_cast<std::uintptr_t>(p) % alignof(tse3gnc_loop) == 0;
+}
 tse3gnc_loop* loop_of(void* p) {
+  if (!aligned_for_loop(p)) return nullptr;
   auto* l = static_cast<tse3gnc_loop*>(p);
   return l && l->magic == kLoopMagic ? l : nullptr;
 }
 const tse3gnc_loop* loop_of(const void* p) {
+  if (!aligned_for_loop(p)) return nullptr;
   auto* l = static_cast<const tse3gnc_loop*>(p);
   return l && l->magic == kLoopMagic ? l : nullptr;
 }

@@ -114,7 +114,7 @@ TEST(Camera, VisibilityEqualsBruteForceOnBennu) {
   cam.occlusion_tol = 0.05;
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> u(-1, 1);
-  const long poses = tse3gnc_test::scaled("poses", 12, 3);
+  const long poses = tse3gnc_test::scaled("poses", 12, 12);  // every outcome needs all 12 poses
   int counts[6] = {0, 0, 0, 0, 0, 0};
   for (long k = 0; k < poses; ++k) {
     State<double> x;
