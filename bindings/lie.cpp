@@ -1,4 +1,4 @@
-// Bindings of the lie area: tse3gnc._core.lie (DESIGN.md section 3), numpy in and out, batched.
+// Bindings of the lie area: tse3gnc._core.lie (docs/design.md section 3), numpy in and out, batched.
 //
 // Every function takes one element or a batch with leading dimensions and maps a C++ kernel over the
 // batch with raw pointers (numpy's row-major layout, read through row-major Eigen::Map). Per-call
@@ -30,7 +30,7 @@ template <int R, int C>
 using RowMat = Eigen::Matrix<double, R, C, Eigen::RowMajor>;
 
 constexpr ssize_t kReleaseGil = 2048;  // elements: below this the release/acquire costs more than it frees
-constexpr double kRotTol = 1e-6;
+constexpr double kRotTol = so3::kRotationTol;  // the one rotation tolerance (so3.hpp)
 
 /// An input viewed as float64 C-contiguous, with the batch size implied by its trailing shape.
 struct Input {
@@ -180,8 +180,7 @@ template <ssize_t... D>
 using Dims = std::integer_sequence<ssize_t, D...>;
 
 inline bool is_rotation(const Mat3<double>& R) {
-  return (R.transpose() * R - Mat3<double>::Identity()).cwiseAbs().maxCoeff() <= kRotTol &&
-         std::abs(R.determinant() - 1.0) <= kRotTol;
+  return so3::is_rotation(R);
 }
 
 inline bool is_pose(const double* a, se3::Pose<double>& g) {
@@ -390,7 +389,8 @@ void bind_lie(py::module_ m) {
       py::arg("xi"),
       doc("se3_coad(xi) -> (..., 6, 6)\n\nad*_xi = ad_xi^T = [[-Theta^, -rho^], [0, -Theta^]], the operator "
           "of the\n"
-          "equations of motion I V_dot = ad*_V I V + u (paper Eq. 11; Eq. 14's signs are wrong, DESIGN 3).")
+          "equations of motion I V_dot = ad*_V I V + u (paper Eq. 11; Eq. 14's signs are wrong, "
+          "docs/design.md section 3).")
           .c_str());
 
   m.def(

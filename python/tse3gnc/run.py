@@ -46,6 +46,7 @@ def postprocess(raw: dict[str, Any], config: Any, loop: Any = None) -> dict[str,
     meas = data["meas"]
     data["meas_theta"], data["meas_r"] = meas[:, 0:3], meas[:, 3:6]
     data["meas_omega"], data["meas_v"] = meas[:, 6:9], meas[:, 9:12]
+    data["moment"], data["force"] = data["u"][:, 0:3], data["u"][:, 3:6]  # kept in run.nc (time x axis)
     data["mass"] = np.asarray(config.body.mass)
     data["semi_axes"] = np.asarray(config.surface_semi_axes, dtype=float)
     orbit = isinstance(config.guidance, _core.control.Orbit)

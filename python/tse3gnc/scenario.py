@@ -1,4 +1,4 @@
-"""Scenario files: TOML, validated on load, converted once to SI (docs/design.md section 10).
+"""Scenario files: TOML, validated on load, converted once to SI (docs/design.md sections 2, 9, 10).
 
 A scenario is a TOML file with the tables ``[body]``, ``[gravity]``, ``[spacecraft]``, ``[initial]``,
 ``[guidance]``, ``[control]``, ``[sensors]``, ``[process_noise]``, ``[filter]`` and optionally ``[faults]``,
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import sys
+import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -21,19 +21,14 @@ from typing import Any
 import numpy as np
 
 from . import config as _config
-from .schema import OPTIONAL_TABLES, SCHEMA, ScenarioError, parse_table, same_base
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # Python 3.10: the backport (a dependency there, pyproject.toml)
-    import tomli as tomllib
+from .schema import OPTIONAL_TABLES, PATH_TABLES, SCHEMA, ScenarioError, parse_table, same_base
 
 __all__ = ["Scenario", "ScenarioError", "TABLES", "scenario_dir", "list_scenarios"]
 
 
 def _table_class(table: str) -> type:
     name = "".join(p.capitalize() for p in (table or "top").split("_"))
-    fields = [(k.name, Any) for k in SCHEMA[table]]
+    fields = [(k.name, Any) for k in SCHEMA[table]] + ([("paths", Any)] if table in PATH_TABLES else [])
     return dataclasses.make_dataclass(name, fields, frozen=True)
 
 

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["SCHEMA", "ScenarioError", "parse_table", "same_base"]
+__all__ = ["OPTIONAL_TABLES", "PATH_TABLES", "SCHEMA", "ScenarioError", "parse_table", "same_base"]
 
 _DEG = math.pi / 180.0
 
@@ -200,6 +200,10 @@ SCHEMA: dict[str, list[Key]] = {
             Key(f"{k}_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)")
             for k in ("mass", "inertia", "c20", "c22", "mu")
         ),
+        # What a campaign store keeps of each run's time series (tse3gnc.campaign).
+        Key(
+            "retention", "str", required=False, default="decimated", choices=("summary", "decimated", "full")
+        ),
     ],
     "srp": [
         # "plates" (flat plates; a box of sides size_m) is the C++ srp::Plates and Python SrpPlates; "box" is
@@ -216,6 +220,9 @@ SCHEMA: dict[str, list[Key]] = {
 }
 
 OPTIONAL_TABLES = {"faults", "dispersions", "srp"}
+#: Tables that also take quoted dotted keys ("table.key" = { normal = ... }: a dispersion of any scenario key,
+#: tse3gnc.dispersions), gathered as given under "paths".
+PATH_TABLES = {"dispersions"}
 
 
 def expected_form(key: Key) -> str:
@@ -282,9 +289,13 @@ def _convert(value: Any, key: Key, table: str, raw_name: str) -> Any:
 
 
 def parse_table(raw: Mapping[str, Any], table: str) -> dict[str, Any]:
-    """A table's keys in canonical SI names and units, defaults filled in; raw spellings in ``"_raw"``."""
+    """A table's keys in canonical SI names and units, defaults filled in; raw spellings in ``"_raw"``; for
+    a table of PATH_TABLES its dotted keys, unparsed, in ``"paths"`` (tse3gnc.dispersions parses them)."""
     keys = SCHEMA[table]
     out: dict[str, Any] = {"_raw": {}}
+    if table in PATH_TABLES:
+        out["paths"] = {k: copy.deepcopy(v) for k, v in raw.items() if "." in k}
+        raw = {k: v for k, v in raw.items() if "." not in k}
     consumed: set[str] = set()
     for key in keys:
         base, alts = split_units(key.name)

@@ -1,23 +1,15 @@
 """The Python package's shape: a one-way import graph, no private cross-module imports, small modules, one
-SO(3) exponential, and the Python floor that pyproject.toml declares (3.10, with tomli for TOML)."""
+SO(3) exponential, no hand-written statistics, generated stubs (test_python_floor.py checks the floor)."""
 
 from __future__ import annotations
 
 import ast
-import json
 import re
-import shutil
-import subprocess
-import sys
 from pathlib import Path
-
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PKG = ROOT / "python" / "tse3gnc"
 MAX_LINES = 350
-# The old Monte Carlo module, being replaced by the tse3gnc.campaign package in a separate change.
-LEGACY = {"tse3gnc.montecarlo"}
 
 
 def _modules() -> dict[str, Path]:
@@ -55,7 +47,7 @@ def test_import_graph_is_one_way_and_imports_nothing_private():
             for t in targets:
                 if t != name and not name.startswith(t + "."):  # a package's own __init__ is not a cycle
                     graph[name].add(t)
-            if mod in mods and mod != "tse3gnc" and name not in LEGACY:
+            if mod in mods and mod != "tse3gnc":
                 private = [n for n in names if n.startswith("_") and f"{mod}.{n}" not in mods]
                 assert not private, f"{name} imports private {private} from {mod}"
     state: dict[str, int] = {}
@@ -75,55 +67,65 @@ def test_import_graph_is_one_way_and_imports_nothing_private():
 
 def test_no_module_over_the_size_limit():
     big = {n: len(p.read_text().splitlines()) for n, p in _modules().items()}
-    big = {n: k for n, k in big.items() if k > MAX_LINES and n not in LEGACY}
+    big = {n: k for n, k in big.items() if k > MAX_LINES}
     assert not big, f"modules over {MAX_LINES} lines: {big}"
 
 
 def test_one_so3_exponential():
     # Rodrigues' formula is written once, in C++ (tse3gnc.lie.so3_exp); Python code calls it.
-    hits = [
-        n
-        for n, p in _modules().items()
-        if re.search(r"\bK @ K\b", p.read_text())
-        and n not in {"tse3gnc.dispersions", *LEGACY}  # the campaign change replaces these
-    ]
+    hits = [n for n, p in _modules().items() if re.search(r"\bK @ K\b", p.read_text())]
     assert not hits, f"hand-written SO(3) exponentials in {hits}"
 
 
-def test_declared_python_floor_is_consistent():
-    text = (ROOT / "pyproject.toml").read_text()
-    floor = re.search(r'requires-python\s*=\s*">=(\d+)\.(\d+)"', text)
-    assert floor and (int(floor[1]), int(floor[2])) == (3, 10)
-    assert 'target-version = "py310"' in text and 'python_version = "3.10"' in text
-    # tomllib is 3.11+: the backport is a dependency below 3.11, and the loader falls back to it.
-    assert re.search(r'"tomli>=[\d.]+; python_version < \'3\.11\'"', text)
-    assert "import tomli as tomllib" in (PKG / "scenario.py").read_text()
+def _code(path: Path) -> str:
+    """The file's code without its docstrings and comments (what it does, not what it says)."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr):
+            if isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
+                body[0] = ast.Pass()
+    return ast.unparse(tree)
 
 
-def _python310() -> str | None:
-    for cand in ("/root/.pyenv/versions/3.10.13/bin/python", "python3.10"):
-        exe = cand if Path(cand).exists() else shutil.which(cand)
-        if exe and subprocess.run([exe, "-c", "pass"], capture_output=True).returncode == 0:
-            return exe
-    return None
+def test_no_hand_written_statistics_or_ellipsoid_formulas():
+    code = {n: _code(p) for n, p in _modules().items()}
+    # chi-square: the bound C++ functions (tse3gnc.filter.chi2_*), not scipy.stats or a series in Python
+    chi2 = [n for n, c in code.items() if re.search(r"scipy\.stats|gammainc|\bchi2\.(ppf|cdf|sf)", c)]
+    assert not chi2, f"hand-written or scipy chi-square code in {chi2}"
+    # quantiles: np.nanquantile / np.quantile, not a hand-written interpolation between sorted values
+    interp = [n for n, c in code.items() if re.search(r"np\.sort\(.*\)\[.*(floor|ceil|int\()", c)]
+    assert not interp, f"hand-written quantile interpolation in {interp}"
+    # the degree-2 coefficients of an ellipsoid: the C++ Degree2.from_ellipsoid
+    ell = [
+        n for n, c in code.items() if re.search(r"2 \* c \* c - a \* a - b \* b|a \* a - b \* b\) / \(20", c)
+    ]
+    assert not ell, f"hand-written ellipsoid coefficients in {ell}"
 
 
-@pytest.mark.skipif(_python310() is None, reason="no Python 3.10 interpreter on this machine")
-def test_sources_compile_and_toml_loads_on_the_floor(tmp_path: Path):
-    exe = _python310()
-    assert exe is not None
-    files = [str(p) for p in _modules().values()]
-    subprocess.run([exe, "-m", "py_compile", *files], check=True, capture_output=True)
-    # The loader's TOML import, run on 3.10 (tomllib absent there), reads a built-in scenario like 3.11's.
-    src = (PKG / "scenario.py").read_text()
-    block = src[src.index("if sys.version_info >= (3, 11):") :].split("\n\n")[0]
-    code = f"import sys, json\n{block}\nprint(json.dumps(tomllib.loads(open(sys.argv[1]).read())))"
-    have_tomli = subprocess.run([exe, "-c", "import tomli"], capture_output=True).returncode == 0
-    if not have_tomli:
-        pytest.skip("Python 3.10 is present but tomli is not installed for it")
-    toml = ROOT / "scenarios" / "bennu.toml"
-    out = subprocess.run([exe, "-c", code, str(toml)], check=True, capture_output=True, text=True).stdout
-    if sys.version_info >= (3, 11):
-        import tomllib
+def test_no_callable_module_trick_and_no_hand_written_stubs():
+    for n, p in _modules().items():
+        assert "sys.modules[__name__].__class__" not in p.read_text(), n
+    # the stubs are generated from the compiled module (make stubs, checked by make lint), in _core only
+    hand = sorted(str(p.relative_to(PKG)) for p in PKG.rglob("*.pyi") if p.parent.name != "_core")
+    assert not hand, f"hand-written stubs beside the modules: {hand}"
+    generated = {p.stem for p in (PKG / "_core").glob("*.pyi")}
+    assert {"__init__", "lie", "dynamics", "filter", "control", "sim", "sensors"} <= generated
 
-        assert json.loads(out) == json.loads(json.dumps(tomllib.loads(toml.read_text())))
+
+def test_the_stubs_check_is_part_of_lint():
+    mk = (ROOT / "Makefile").read_text()
+    assert re.search(r"^lint:.*\bstubs-check\b", mk, re.M)
+    assert "pybind11_stubgen" in mk
+
+
+def test_all_filters_in_one_module_with_one_signature():
+    import inspect
+
+    from tse3gnc import filter as tf
+
+    sigs = set()
+    for cls in (tf.Ukf, tf.Ekf, tf.Iekf):
+        params = (inspect.getdoc(cls.__init__) or "").splitlines()[0].split("(", 1)[1]
+        sigs.add(tuple(re.findall(r"(\w+)(?=: )", params)))  # the parameter names, in order
+    assert sigs == {("self", "model", "x0", "P0", "Q", "R", "options", "t0")}, sigs

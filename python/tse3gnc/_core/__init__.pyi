@@ -7,4 +7,5 @@ from . import dynamics
 from . import filter
 from . import control
 from . import sim
-__all__: list[str] = ['control', 'dynamics', 'filter', 'lie', 'sim']
+from . import sensors
+__all__: list[str] = ['control', 'dynamics', 'filter', 'lie', 'sensors', 'sim']

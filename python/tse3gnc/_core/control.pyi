@@ -183,7 +183,7 @@ class TrackingOptions:
         ...
 class TrackingController:
     """
-    Geometric tracking controller on TSE(3) (paper Eq. 51-56, DESIGN.md section 7).
+    Geometric tracking controller on TSE(3) (paper Eq. 51-56, docs/design.md section 7).
     """
     def __init__(self, mass: typing.SupportsFloat | typing.SupportsIndex, inertia: typing.Any, k1: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], k2: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], kappa: typing.SupportsFloat | typing.SupportsIndex, a: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], frame: str = 'inertial', gravity_compensation: bool = False, feedforward: bool = False, max_force: typing.Any = None, max_torque: typing.Any = None, saturation: str = 'norm') -> None:
         ...

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AU', 'Degree2', 'ExactEllipsoid', 'Method', 'P_SUN_1AU', 'PointMass', 'Polyhedron', 'RigidBody', 'SphericalHarmonics', 'SrpCannonball', 'SrpPlates', 'State', 'check_body', 'ellipsoid_coefficients', 'point_acceleration', 'propagate', 'rigid_body_wrench', 'twist_rate']
+__all__: list[str] = ['AU', 'Degree2', 'ExactEllipsoid', 'Method', 'P_SUN_1AU', 'PointMass', 'Polyhedron', 'RigidBody', 'SphericalHarmonics', 'SrpCannonball', 'SrpPlates', 'State', 'check_body', 'ellipsoid_coefficients', 'ellipsoid_mesh', 'point_acceleration', 'propagate', 'read_mesh', 'rigid_body_wrench', 'twist_rate']
 class PointMass:
     """
-    Point-mass (or homogeneous sphere) field U = mu/r in the small-body frame B (DESIGN.md 4).
+    Point-mass (or homogeneous sphere) field U = mu/r in the small-body frame B (docs/design.md section 4).
     """
     def __getstate__(self) -> tuple[float]:
         ...
@@ -43,7 +43,7 @@ class PointMass:
         """
 class Degree2:
     """
-    Degree-2 field (the paper's Eq. 15-16, corrected in DESIGN.md 4): U = mu/r + mu R^2/r^3 [C20 (3 z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2], C20 and C22 dimensionless. Valid outside the reference sphere |x| >= r_ref.
+    Degree-2 field (the paper's Eq. 15-16, corrected in docs/design.md section 4): U = mu/r + mu R^2/r^3 [C20 (3 z^2/r^2 - 1)/2 + 3 C22 (x^2 - y^2)/r^2], C20 and C22 dimensionless. Valid outside the reference sphere |x| >= r_ref.
     """
     @staticmethod
     def from_ellipsoid(mu: typing.SupportsFloat | typing.SupportsIndex, a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex) -> Degree2:
@@ -54,7 +54,7 @@ class Degree2:
         ...
     def __init__(self, mu: typing.SupportsFloat | typing.SupportsIndex, c20: typing.SupportsFloat | typing.SupportsIndex, c22: typing.SupportsFloat | typing.SupportsIndex, r_ref: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
-        mu [m^3/s^2] > 0; c20, c22 dimensionless (not the paper's printed km^-2 values, see DESIGN.md 9); r_ref [m] > 0.
+        mu [m^3/s^2] > 0; c20, c22 dimensionless (not the paper's printed km^-2 values, see docs/design.md section 9); r_ref [m] > 0.
         """
     def __repr__(self) -> str:
         ...
@@ -98,7 +98,7 @@ class Degree2:
         """
 class ExactEllipsoid:
     """
-    Exterior field of a homogeneous triaxial ellipsoid, semi-axes a, b, c [m] along x, y, z of B, in closed form with Carlson's R_F and R_D (beyond the paper; DESIGN.md 4).
+    Exterior field of a homogeneous triaxial ellipsoid, semi-axes a, b, c [m] along x, y, z of B, in closed form with Carlson's R_F and R_D (beyond the paper; docs/design.md section 4).
     """
     def __getstate__(self) -> tuple[float, float, float, float]:
         ...
@@ -408,7 +408,11 @@ def check_body(mass: typing.SupportsFloat | typing.SupportsIndex, inertia: typin
     """
 def ellipsoid_coefficients(a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
     """
-    (c20, c22, r_ref) of a homogeneous ellipsoid, semi-axes a >= b >= c [m] (Eq. 16 corrected, DESIGN.md 4).
+    (c20, c22, r_ref) of a homogeneous ellipsoid, semi-axes a >= b >= c [m] (Eq. 16 corrected, docs/design.md section 4).
+    """
+def ellipsoid_mesh(a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, level: typing.SupportsInt | typing.SupportsIndex) -> tuple:
+    """
+    Icosphere mesh of the ellipsoid with semi-axes a, b, c (level k: 20 * 4^k faces) as (vertices, faces).
     """
 def point_acceleration(field: typing.Any, r: typing.Any, spin_rate: typing.SupportsFloat | typing.SupportsIndex = 0.0, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -422,6 +426,11 @@ def propagate(body: typing.Any, field: typing.Any, spin_rate: typing.SupportsFlo
     omega and v (steps+1, 3) in S. method 'lgvi' (Lee-Leok-McClamroch variational integrator, second order,
     symplectic) or 'rkmk4' (Runge-Kutta-Munthe-Kaas, fourth order); each output step is `substeps` equal
     steps; wrench None, [M; F] (6,) held, or (steps, 6) one per step (in S, N m and N).
+    """
+def read_mesh(path: typing.Any) -> tuple:
+    """
+    Read an OBJ or ASCII PLY mesh as (vertices (V, 3) [file units], faces (F, 3) 0-based int32), without
+    the closedness checks of Polyhedron (a display mesh need not be a valid gravity mesh).
     """
 def rigid_body_wrench(field: typing.Any, R: typing.Any, r: typing.Any, m: typing.SupportsFloat | typing.SupportsIndex, J: typing.Any) -> tuple:
     """

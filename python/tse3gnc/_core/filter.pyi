@@ -1,26 +1,82 @@
 """
-Unscented Kalman filter on TSE(3)
+Filters on TSE(3): Ukf, Ekf, Iekf
 """
 from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BaselineUpdateResult', 'Ekf', 'Iekf', 'Ukf', 'UpdateResult', 'chi2_cdf', 'chi2_interval', 'chi2_quantile', 'measure', 'nees', 'residual']
+__all__: list[str] = ['Ekf', 'FilterOptions', 'Iekf', 'Tse3Model', 'Ukf', 'UkfOptions', 'UpdateResult', 'chi2_cdf', 'chi2_interval', 'chi2_quantile', 'measure', 'nees', 'residual']
+class Tse3Model:
+    """
+    The TSE(3) model shared by the three filters (filter/tse3_model.hpp): the body, the gravity field, the small
+    body's spin rate, the measurement model ('pose' or 'se3_log', with an optional constant `bias` (12,) modelled
+    in h: h(x) = h0(x) (+) bias), and the integrator of the propagation (`method` 'rkmk4' or 'lgvi' over
+    `substeps` equal substeps, the control wrench held). The error is ordered [Theta, rho, omega, v] as the
+    retraction phi(x, xi) = (g exp(xi_g^), V + xi_V), phi^-1 = [log(g_hat^-1 g); V - V_hat].
+    """
+    def __init__(self, body: typing.Any, field: typing.Any, spin_rate: typing.SupportsFloat | typing.SupportsIndex, measurement: str = 'pose', method: str = 'rkmk4', substeps: typing.SupportsInt | typing.SupportsIndex = 1, bias: typing.Any = None) -> None:
+        ...
+    @property
+    def bias(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def measurement(self) -> str:
+        ...
+    @property
+    def method(self) -> str:
+        ...
+    @property
+    def spin_rate(self) -> float:
+        ...
+    @property
+    def substeps(self) -> int:
+        ...
+class FilterOptions:
+    """
+    Options of Ekf and Iekf: the NIS gate (None: off).
+    """
+    def __init__(self, gate: typing.Any = None) -> None:
+        ...
+    @property
+    def gate(self) -> typing.Any:
+        ...
+class UkfOptions:
+    """
+    Options of Ukf: the sigma spreads `alpha` (one, or state, noise, measurement) and the NIS gate (None: off).
+    """
+    def __init__(self, alpha: typing.Any = 0.001, gate: typing.Any = None) -> None:
+        ...
+    @property
+    def alpha(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def gate(self) -> typing.Any:
+        ...
 class UpdateResult:
     """
-    Result of Ukf.update: status, NIS and the innovation (Eq. 48-50).
+    Result of a filter update: status, NIS (with its degrees of freedom) and the innovation.
     """
     def __getitem__(self, arg0: str) -> typing.Any:
         ...
     def __repr__(self) -> str:
         ...
     @property
+    def dof(self) -> int:
+        """
+        degrees of freedom of nis (12 for the full-state measurement)
+        """
+    @property
     def gated(self) -> bool:
         ...
     @property
+    def gated_groups(self) -> int:
+        """
+        groups rejected by their own gate
+        """
+    @property
     def nis(self) -> float:
         """
-        normalized innovation squared r^T P_zz^-1 r (also when gated; NaN if rejected before it)
+        normalized innovation squared r^T P_zz^-1 r (also when gated; NaN if it could not be evaluated)
         """
     @property
     def residual(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -34,21 +90,12 @@ class UpdateResult:
         """
 class Ukf:
     """
-    Unscented Kalman filter on TSE(3) (UKF-M; the paper's Eq. 34-50 with DESIGN.md 6's corrections).
-    
-    State x = (R, r, omega, v); its 12-dimensional error is ordered [Theta, rho, omega, v] as the retraction
-    phi(x, xi) = (g exp(xi_g^), V + xi_V) (Eq. 35) with phi^-1 = [log(g_hat^-1 g); V - V_hat] (Eq. 36 corrected).
-    Propagation: the dynamics' integrator (`method`, `substeps` equal substeps) with the control wrench u = [M; F]
-    held, then process noise (g exp(eta_g^), V + eta_V), eta ~ N(0, Q) per filter step (Eq. 21, 32); the noise
-    sigma points leave the state unperturbed (Eq. 40 counts P twice). Weights Eq. 34; the mean predicted
-    measurement uses W_m (Eq. 47 corrected), P_zz's centre term W_c (Eq. 48).
-    Measurements (12-vectors): 'pose' [rotation vector of R_m; r (N); omega; v] with the attitude residual
-    log(R_pred^T R_m) formed on the group; 'se3_log' [log_SE3(g_m); V_m] (Eq. 25-27) with the residual
-    log(exp(xi_pred)^-1 exp(xi_m)). Neither wraps at pi. `bias` (12,) is a constant measurement bias modelled in
-    h (Eq. 29): h(x) = h0(x) (+) bias. `gate`: NIS threshold (e.g. chi2_quantile(0.9999, 12)); None disables.
-    `alpha`: one spread or (state, noise, measurement). Q, R, P0: (12, 12) SPD or (12,) variances.
+    Unscented Kalman filter on TSE(3) (UKF-M; the paper's Eq. 34-50 with docs/design.md section 6's corrections):
+    Ukf(model, x0, P0, Q, R, options=UkfOptions(), t0=0.0). The noise sigma points leave the state unperturbed
+    (Eq. 40 counts P twice); weights Eq. 34; the mean predicted measurement uses W_m (Eq. 47 corrected), P_zz's
+    centre term W_c (Eq. 48). Q, R, P0: (12, 12) SPD or (12,) variances.
     """
-    def __init__(self, body: typing.Any, field: typing.Any, spin_rate: typing.SupportsFloat | typing.SupportsIndex, Q: typing.Any, R: typing.Any, x0: typing.Any, P0: typing.Any, measurement: str = 'pose', alpha: typing.Any = 0.001, method: str = 'rkmk4', substeps: typing.SupportsInt | typing.SupportsIndex = 1, gate: typing.Any = None, bias: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, model: Tse3Model, x0: typing.Any, P0: typing.Any, Q: typing.Any, R: typing.Any, options: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def measure(self, state: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -60,25 +107,27 @@ class Ukf:
         """
     def predict(self, u: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex) -> str:
         """
-        Propagate by dt with the control wrench u = [M; F] (in S) held (Eq. 37-45). Returns the status: 'ok', 'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).
+        Propagate by dt with the control wrench u = [M; F] (in S) held. Returns the status: 'ok', 'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).
         """
     def update(self, z: typing.Any) -> UpdateResult:
         """
-        Measurement update with z of shape (12,) (Eq. 46-50). Returns an UpdateResult.
+        Measurement update with z of shape (12,) (the model's measurement). Returns an UpdateResult.
         """
     @property
     def P(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        covariance (12, 12) of the error [Theta, rho, omega, v]
+        covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ukf, Ekf), [Theta, rho, d_omega, nu] (Iekf)
         """
     @property
     def gate(self) -> typing.Any:
         ...
     @property
-    def measurement(self) -> str:
-        ...
+    def model(self) -> Tse3Model:
+        """
+        the filter's Tse3Model (a copy)
+        """
     @property
-    def method(self) -> str:
+    def options(self) -> UkfOptions:
         ...
     @property
     def state(self) -> tuple:
@@ -86,52 +135,17 @@ class Ukf:
         estimate (R, r, omega, v)
         """
     @property
-    def substeps(self) -> int:
-        ...
-    @property
     def t(self) -> float:
         """
         filter time (s), from t0 = 0 by default
         """
-class BaselineUpdateResult:
-    """
-    Result of Ekf.update and Iekf.update: status, NIS and the innovation (the fields of UpdateResult).
-    """
-    def __getitem__(self, arg0: str) -> typing.Any:
-        ...
-    def __repr__(self) -> str:
-        ...
-    @property
-    def gated(self) -> bool:
-        ...
-    @property
-    def nis(self) -> float:
-        """
-        normalized innovation squared r^T (H P H^T + R)^-1 r (also when gated; NaN if rejected before it)
-        """
-    @property
-    def residual(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        innovation r = z (-) h(x_hat), shape (12,)
-        """
-    @property
-    def status(self) -> str:
-        """
-        'ok', 'repaired' (P was repaired to stay SPD), 'gated' (NIS above the gate; not used), 'rejected' or 'non_finite_input' (state and P unchanged)
-        """
 class Ekf:
     """
-    Lie-group extended Kalman filter on TSE(3), on the same model as Ukf (the paper's Eq. 11, 21, 25-36).
-    
-    Same state, error coordinates [Theta, rho, omega, v] of the retraction phi(x, xi) = (g exp(xi_g^), V + xi_V)
-    (Eq. 35-36 corrected), propagation (`method`, `substeps`), process noise on the right per filter step (Eq. 21)
-    and measurement models ('pose', 'se3_log', with `bias`) as Ukf. Propagation P+ = F P F^T + Q with the analytic
-    transition F (RK4 on the error dynamics along the RKMK4 stages: -ad_V, Euler's J^-1((J w)^ - w^ J), v x w, and
-    the gravity wrench's dependence on attitude and position including the gravity gradient); update with the
-    analytic H (blockdiag(I, R, I, I) for 'pose', I for 'se3_log', corrected for a bias) and Joseph-form P.
-    `alpha` is accepted for interchangeability with Ukf and ignored. `gate`: NIS threshold; None disables.
+    Lie-group extended Kalman filter on TSE(3): Ekf(model, x0, P0, Q, R, options=FilterOptions(), t0=0.0). Same
+    error coordinates as Ukf; P+ = F P F^T + Q with the analytic transition F (RK4 on the error dynamics along the
+    RKMK4 stages, gravity gradient included); update with the analytic H and the Joseph-form covariance.
     """
-    def __init__(self, body: typing.Any, field: typing.Any, spin_rate: typing.SupportsFloat | typing.SupportsIndex, Q: typing.Any, R: typing.Any, x0: typing.Any, P0: typing.Any, measurement: str = 'pose', alpha: typing.Any = 0.001, method: str = 'rkmk4', substeps: typing.SupportsInt | typing.SupportsIndex = 1, gate: typing.Any = None, bias: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, model: Tse3Model, x0: typing.Any, P0: typing.Any, Q: typing.Any, R: typing.Any, options: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def jacobians(self, u: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
         """
@@ -147,34 +161,33 @@ class Ekf:
         """
     def predict(self, u: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex) -> str:
         """
-        Propagate by dt with the control wrench u = [M; F] (in S) held: x+ = f(x, u, 0), P+ = F P F^T + Q. Returns 'ok', 'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).
+        Propagate by dt with the control wrench u = [M; F] (in S) held. Returns the status: 'ok', 'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).
         """
-    def update(self, z: typing.Any) -> BaselineUpdateResult:
+    def update(self, z: typing.Any) -> UpdateResult:
         """
-        Measurement update with z of shape (12,): r = z (-) h(x), K = P H^T (H P H^T + R)^-1, x = phi(x, K r), Joseph-form P. Returns an UpdateResult.
+        Measurement update with z of shape (12,) (the model's measurement). Returns an UpdateResult.
         """
     @property
     def P(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ekf), [Theta, rho, d_omega, nu] (Iekf)
+        covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ukf, Ekf), [Theta, rho, d_omega, nu] (Iekf)
         """
     @property
     def gate(self) -> typing.Any:
         ...
     @property
-    def measurement(self) -> str:
-        ...
+    def model(self) -> Tse3Model:
+        """
+        the filter's Tse3Model (a copy)
+        """
     @property
-    def method(self) -> str:
+    def options(self) -> FilterOptions:
         ...
     @property
     def state(self) -> tuple:
         """
         estimate (R, r, omega, v)
         """
-    @property
-    def substeps(self) -> int:
-        ...
     @property
     def t(self) -> float:
         """
@@ -182,17 +195,12 @@ class Ekf:
         """
 class Iekf:
     """
-    Invariant extended Kalman filter on the TSE(3) model (filter/iekf.hpp), with the constructor and methods of
-    Ekf and Ukf (`alpha` accepted and ignored).
-    
-    The error is the left-invariant error of the extended pose X = (R, r, u), u = R v, with the angular velocity
-    Euclidean: xi = [Theta, rho, d_omega, nu] of phi(x, xi) = X exp_SE2(3)([Theta, rho, nu]), omega + d_omega.
-    P (and `nees`) are in these coordinates. The pose measurement's position residual is rotated into the
-    predicted body frame (a left-invariant observation: H = [I 0] on the pose rows without a bias), its noise
-    rotated with it. Same dynamics, process noise (in the TSE(3) sense of Ukf and Ekf) and measurement models.
-    The kinematics are invariant; gravity and Euler's equation make the transition depend on the estimate.
+    Invariant extended Kalman filter (filter/iekf.hpp): Iekf(model, x0, P0, Q, R, options=FilterOptions(),
+    t0=0.0). The error is the left-invariant error of the extended pose X = (R, r, u), u = R v, with the angular
+    velocity Euclidean: xi = [Theta, rho, d_omega, nu]; P and nees are in these coordinates. The pose
+    measurement's position residual is rotated into the predicted body frame (a left-invariant observation).
     """
-    def __init__(self, body: typing.Any, field: typing.Any, spin_rate: typing.SupportsFloat | typing.SupportsIndex, Q: typing.Any, R: typing.Any, x0: typing.Any, P0: typing.Any, measurement: str = 'pose', alpha: typing.Any = 0.001, method: str = 'rkmk4', substeps: typing.SupportsInt | typing.SupportsIndex = 1, gate: typing.Any = None, bias: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, model: Tse3Model, x0: typing.Any, P0: typing.Any, Q: typing.Any, R: typing.Any, options: typing.Any = None, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def jacobians(self, u: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
         """
@@ -208,34 +216,33 @@ class Iekf:
         """
     def predict(self, u: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex) -> str:
         """
-        Propagate by dt with the control wrench u = [M; F] (in S) held: x+ = f(x, u, 0), P+ = F P F^T + Q. Returns 'ok', 'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).
+        Propagate by dt with the control wrench u = [M; F] (in S) held. Returns the status: 'ok', 'repaired', or 'rejected' (the dynamics failed; state, P and t unchanged).
         """
-    def update(self, z: typing.Any) -> BaselineUpdateResult:
+    def update(self, z: typing.Any) -> UpdateResult:
         """
-        Measurement update with z of shape (12,): r = z (-) h(x), K = P H^T (H P H^T + R)^-1, x = phi(x, K r), Joseph-form P. Returns an UpdateResult.
+        Measurement update with z of shape (12,) (the model's measurement). Returns an UpdateResult.
         """
     @property
     def P(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ekf), [Theta, rho, d_omega, nu] (Iekf)
+        covariance (12, 12) of the error in this filter's coordinates: [Theta, rho, omega, v] (Ukf, Ekf), [Theta, rho, d_omega, nu] (Iekf)
         """
     @property
     def gate(self) -> typing.Any:
         ...
     @property
-    def measurement(self) -> str:
-        ...
+    def model(self) -> Tse3Model:
+        """
+        the filter's Tse3Model (a copy)
+        """
     @property
-    def method(self) -> str:
+    def options(self) -> FilterOptions:
         ...
     @property
     def state(self) -> tuple:
         """
         estimate (R, r, omega, v)
         """
-    @property
-    def substeps(self) -> int:
-        ...
     @property
     def t(self) -> float:
         """

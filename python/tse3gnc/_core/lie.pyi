@@ -1,5 +1,5 @@
 """
-SO(3)/SE(3) Lie-group operations (DESIGN section 3)
+SO(3)/SE(3) Lie-group operations (docs/design.md section 3)
 """
 from __future__ import annotations
 import typing
@@ -41,7 +41,7 @@ def se3_coad(xi: typing.Any) -> typing.Any:
     se3_coad(xi) -> (..., 6, 6)
     
     ad*_xi = ad_xi^T = [[-Theta^, -rho^], [0, -Theta^]], the operator of the
-    equations of motion I V_dot = ad*_V I V + u (paper Eq. 11; Eq. 14's signs are wrong, DESIGN 3).
+    equations of motion I V_dot = ad*_V I V + u (paper Eq. 11; Eq. 14's signs are wrong, docs/design.md section 3).
     
     Accepts one element or a batch with any leading dimensions and returns a float64 array of the
     matching shape. Raises ValueError naming the argument for a wrong shape or a non-finite value, and

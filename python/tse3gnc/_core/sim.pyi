@@ -462,7 +462,7 @@ class ClosedLoopConfig:
         ...
 class ClosedLoop:
     """
-    The closed loop of docs/design.md, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
+    The closed loop of docs/design.md section 8, run in C++: truth (LGVI, extended-body gravity wrench, spinning body),
     sensors, the navigation filter config.filter (UKF, EKF or invariant EKF on the same model), guidance and the
     tracking controller at the filter rate.
     

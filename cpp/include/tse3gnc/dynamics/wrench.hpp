@@ -35,14 +35,6 @@ struct nondeduced {
 template <class T>
 using nd = typename nondeduced<T>::type;
 
-template <class F, class S, class = void>
-struct has_coupling : std::false_type {};
-template <class F, class S>
-struct has_coupling<F, S,
-                    std::void_t<decltype(std::declval<const F&>().coupling_gradient(
-                        std::declval<const Vec3<S>&>(), std::declval<const Mat3<S>&>()))>> : std::true_type {
-};
-
 /// The axial vector of the antisymmetric part times 2: [A32 - A23, A13 - A31, A21 - A12].
 template <class S>
 inline Vec3<S> axial2(const Mat3<S>& A) noexcept {

@@ -73,7 +73,7 @@ inline Mat6<S> gravity_wrench_jacobian(const Field& f, const RigidBody<S>& body,
       }
     const Mat3<S> K = R_SB * (S(0.5) * (C + C.transpose())) * R_SB.transpose();
     Vec3<S> g = gravity::detail::point_mass_coupling_gradient<S>(f.mu(), r_B, K);
-    if constexpr (dynamics::detail::has_coupling<Field, S>::value) g += f.coupling_gradient(r_B, K);
+    g += f.coupling_gradient(r_B, K);  // every field provides it (field.hpp; zero for a point mass)
     D.row(i) = g.transpose();
   }
   D6.template block<3, 3>(0, 3) = D * R_SB;
@@ -196,8 +196,8 @@ inline Mat12<S> tse3_measurement_jacobian(const Tse3Model<S, Field>& m, const St
 
 /// The EKF's hooks for the TSE(3) model (found by argument-dependent lookup from filter/ekf.hpp).
 template <class S, class Field>
-inline Status ekf_transition(const Tse3Model<S, Field>& m, const State<S>& x, const Vec6<S>& u, S t, S dt,
-                             Mat12<S>& F, Mat12<S>& G) noexcept {
+inline Status ekf_transition(const Tse3Model<S, Field>& m, const State<S>& x, const State<S>& /*x_pred*/,
+                             const Vec6<S>& u, S t, S dt, Mat12<S>& F, Mat12<S>& G) noexcept {
   G.setIdentity();  // f(x, u, w) = phi(f(x, u, 0), w)
   return tse3_transition<S, Field>(m, x, u, t, dt, F);
 }

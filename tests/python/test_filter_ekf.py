@@ -1,4 +1,4 @@
-"""tse3gnc.filter_baselines: the Lie-group EKF and the invariant EKF from Python. Same interface and
+"""tse3gnc.filter.Ekf and Iekf: the Lie-group EKF and the invariant EKF from Python. Same interface and
 propagation as the Ukf, the Jacobians against central differences computed here with numpy (an
 independent lift/retraction), the EKF against the UKF when the problem is linear enough, argument
 validation, and a small Monte Carlo NEES check (the 100-run consistency tests run in C++,
@@ -12,35 +12,8 @@ import pytest
 from scipy.linalg import expm, logm
 from scipy.spatial.transform import Rotation
 
-from tse3gnc import dynamics, filter, filter_baselines, gravity, lie
-
-MU = 5.2
-SPIN = 2 * np.pi / (4.296 * 3600)
-
-
-def bennu():
-    return gravity.Degree2(MU, -0.0279809, 0.0051688, 282.5)
-
-
-def body():
-    return dynamics.RigidBody(60.0, np.array([4.97, 6.16, 8.37]))
-
-
-def x0():
-    R = Rotation.from_rotvec(np.radians([-30.0, -25.0, 18.0])).as_matrix()
-    r = np.array([1600.0, -1300.0, -1000.0])
-    v = R.T @ (np.sqrt(MU / np.linalg.norm(r)) * np.array([0.3, 1.0, 0.1]))
-    w = np.radians([115.0, 60.0, 96.0])
-    return (R, r, w, v)
-
-
-def variances(s_th, s_r, s_w, s_v):
-    return np.repeat(np.array([s_th, s_r, s_w, s_v]) ** 2, 3)
-
-
-Q = variances(1e-3, 0.1, 1e-3, 1e-2)
-RN = variances(0.02, 5.0, 0.01, 0.05)
-P0 = variances(0.05, 20.0, 0.02, 0.1)
+from filter_helpers import P0, RN, SPIN, Q, bennu, body, build, variances, x0
+from tse3gnc import dynamics, filter, lie
 
 
 def args(**kw):
@@ -77,9 +50,14 @@ def lift(xh, x):
 
 
 def test_same_interface_and_propagation_as_ukf():
-    e = filter_baselines.Ekf(**args())
-    u = filter.Ukf(**args())
-    assert (e.measurement, e.method, e.substeps, e.gate) == (u.measurement, u.method, u.substeps, u.gate)
+    e = build(filter.Ekf, **args())
+    u = build(filter.Ukf, **args())
+    assert (e.model.measurement, e.model.method, e.model.substeps, e.gate) == (
+        u.model.measurement,
+        u.model.method,
+        u.model.substeps,
+        u.gate,
+    )
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(5):
         assert e.predict(wrench, 0.1) == u.predict(wrench, 0.1) == "ok"
@@ -94,7 +72,7 @@ def test_same_interface_and_propagation_as_ukf():
 
 @pytest.mark.parametrize("measurement", ["pose", "se3_log"])
 def test_jacobians_against_central_differences(measurement):
-    f = filter_baselines.Ekf(**args(measurement=measurement, bias=np.linspace(-0.1, 0.1, 12)))
+    f = build(filter.Ekf, **args(measurement=measurement, bias=np.linspace(-0.1, 0.1, 12)))
     u = np.array([0.01, -0.02, 0.005, 0.3, -0.1, 0.2])
     F, H = f.jacobians(u, 0.1)
     x = tuple(np.asarray(c) for c in f.state)
@@ -130,8 +108,8 @@ def test_jacobians_against_central_differences(measurement):
 def test_matches_ukf_when_linear():
     small = dict(P0=variances(1e-4, 0.05, 1e-5, 1e-4), Q=variances(1e-5, 0.01, 1e-5, 1e-4))
     small["R"] = variances(2e-4, 0.05, 2e-5, 2e-4)
-    e = filter_baselines.Ekf(**args(**small))
-    u = filter.Ukf(**args(**small))
+    e = build(filter.Ekf, **args(**small))
+    u = build(filter.Ukf, **args(**small))
     rng = np.random.default_rng(3)
     for _ in range(10):
         e.predict(np.zeros(6), 0.1)
@@ -144,19 +122,19 @@ def test_matches_ukf_when_linear():
         np.testing.assert_allclose(lift(u.state, e.state) * np.sqrt(1 / np.diag(u.P)), 0, atol=1e-4)
 
 
-@pytest.mark.parametrize("cls", [filter_baselines.Ekf, filter_baselines.Iekf])
+@pytest.mark.parametrize("cls", [filter.Ekf, filter.Iekf])
 def test_argument_validation_names_the_argument(cls):
     with pytest.raises(ValueError, match="P0"):
-        cls(**args(P0=-P0))
+        build(cls, **args(P0=-P0))
     with pytest.raises(ValueError, match="measurement"):
-        cls(**args(measurement="gps"))
+        build(cls, **args(measurement="gps"))
     with pytest.raises(ValueError, match="substeps"):
-        cls(**args(substeps=0))
-    with pytest.raises(ValueError, match="alpha"):
-        cls(**args(alpha=2.0))
+        build(cls, **args(substeps=0))
+    with pytest.raises(TypeError, match="options"):  # the UKF's spreads: not an option of this filter
+        cls(filter.Tse3Model(body(), bennu(), SPIN), x0(), P0, Q, RN, filter.UkfOptions(alpha=0.5))
     with pytest.raises(TypeError, match="x0"):
-        cls(**args(x0=np.zeros(3)))
-    f = cls(**args(gate=30.0))
+        build(cls, **args(x0=np.zeros(3)))
+    f = build(cls, **args(gate=30.0))
     assert f.gate == 30.0
     with pytest.raises(ValueError, match="dt"):
         f.predict(np.zeros(6), -1.0)
@@ -178,7 +156,7 @@ def small_monte_carlo_nees(cls, draw, seed):
     Lq, Lr, Lp = (np.sqrt(c) for c in (Q, RN, P0))
     for _ in range(runs):
         xt = draw(x0(), Lp * rng.normal(size=12))
-        f = cls(**args())
+        f = build(cls, **args())
         for i in range(steps):
             tr = dynamics.propagate(body(), bennu(), SPIN, *xt, 0.1, 1, method="rkmk4", t0=f.t, substeps=4)
             xt = retract((tr.R[-1], tr.r[-1], tr.omega[-1], tr.v[-1]), Lq * rng.normal(size=12))
@@ -190,7 +168,7 @@ def small_monte_carlo_nees(cls, draw, seed):
 
 
 def test_small_monte_carlo_nees():
-    small_monte_carlo_nees(filter_baselines.Ekf, retract, 7)
+    small_monte_carlo_nees(filter.Ekf, retract, 7)
 
 
 def extended(x):
@@ -226,9 +204,14 @@ def ekf_to_invariant(v):
 
 def test_iekf_interface_state_and_propagation_match_the_ekf():
     T0 = ekf_to_invariant(x0()[3])
-    e = filter_baselines.Ekf(**args())
-    i = filter_baselines.Iekf(**args(P0=T0 @ np.diag(P0) @ T0.T))
-    assert (i.measurement, i.method, i.substeps, i.gate) == (e.measurement, e.method, e.substeps, e.gate)
+    e = build(filter.Ekf, **args())
+    i = build(filter.Iekf, **args(P0=T0 @ np.diag(P0) @ T0.T))
+    assert (i.model.measurement, i.model.method, i.model.substeps, i.gate) == (
+        e.model.measurement,
+        e.model.method,
+        e.model.substeps,
+        e.gate,
+    )
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(3):
         assert i.predict(wrench, 0.1) == e.predict(wrench, 0.1) == "ok"
@@ -245,7 +228,7 @@ def test_iekf_interface_state_and_propagation_match_the_ekf():
 
 @pytest.mark.parametrize("measurement", ["pose", "se3_log"])
 def test_iekf_jacobians_against_central_differences(measurement):
-    f = filter_baselines.Iekf(**args(measurement=measurement))
+    f = build(filter.Iekf, **args(measurement=measurement))
     u = np.array([0.01, -0.02, 0.005, 0.3, -0.1, 0.2])
     F, H = f.jacobians(u, 0.1)
     x = tuple(np.asarray(c) for c in f.state)
@@ -283,4 +266,4 @@ def test_iekf_jacobians_against_central_differences(measurement):
 
 
 def test_iekf_small_monte_carlo_nees_in_its_own_coordinates():
-    small_monte_carlo_nees(filter_baselines.Iekf, se23_retract, 9)
+    small_monte_carlo_nees(filter.Iekf, se23_retract, 9)
