@@ -1,5 +1,6 @@
-// Argument conversion of the filter bindings (filter.cpp) and of the bindings that use the filter model: fields,
-// bodies, covariances, states, measurement and method names, each validated with errors naming the argument.
+// Argument conversion of the filter bindings (filter.cpp) and of the bindings that use the filter model:
+// fields, bodies, covariances, states, measurement and method names, each validated with errors naming the
+// argument.
 #pragma once
 
 #include <pybind11/numpy.h>
