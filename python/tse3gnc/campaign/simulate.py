@@ -21,6 +21,7 @@ from ..config import nav_name
 from ..results import rotation_angle, summarize
 from ..run import closed_loop, sim_config
 from ..scenario import Scenario
+from ..schema import SCHEMA
 from .moments import Moments
 from .seeds import run_seed
 
@@ -40,7 +41,8 @@ SCALARS = (
     "stale_rejected", "gate_recoveries",
 )  # fmt: skip
 EST_RMS = ("theta_deg", "r_m", "omega_dps", "v_mps")
-RETENTION = ("summary", "decimated", "full")
+#: What the store keeps of each run's series: the choices of the schema's [dispersions] retention key.
+RETENTION = next(k.choices for k in SCHEMA["dispersions"] if k.name == "retention")
 #: The other per-run variables that are neither outcomes nor dispersed values (store_s: added by the store).
 BOOKKEEPING = (
     "run", "sim_seed", "completed", "collided", "nis_dof", "samples", "setup_s", "loop_s", "post_s",
