@@ -13,7 +13,11 @@
 #endif
 #endif
 
+// x86 only: <mm_malloc.h> (reached from Eigen's SSE/AVX headers) declares posix_memalign; seen before the
+// definition below, the two declarations agree. aarch64 and 32-bit ARM have no such header.
+#if __has_include(<mm_malloc.h>)
 #include <mm_malloc.h>
+#endif
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -153,6 +154,15 @@ TEST(SE3, AdIsTheLieBracketAndCoadItsTranspose) {
   }
 }
 
+// se3::exp builds its rotation with so3::exp's formula: bit for bit equal, unless the target fuses
+// multiply-adds (aarch64, or x86-64 with FMA under GCC's default -ffp-contract=fast), where the compiler may
+// fuse the two inlined copies differently: then within 2 ulp of 1 (seen on aarch64 under qemu: 1.1e-16).
+#ifdef __FP_FAST_FMA
+constexpr double kSameFormulaTol = 4 * std::numeric_limits<double>::epsilon();
+#else
+constexpr double kSameFormulaTol = 0.0;
+#endif
+
 TEST(SE3, ExpMatchesSeriesAndOneParameterSubgroup) {
   std::mt19937_64 rng(15);
   std::vector<double> t = edge_angles();
@@ -161,7 +171,7 @@ TEST(SE3, ExpMatchesSeriesAndOneParameterSubgroup) {
     for (const V6& xi : tangents(a, rng)) {
       const Pose g = se3::exp<double>(xi);
       EXPECT_LE(maxabs(g.R.transpose() * g.R - M3::Identity()), 2e-15) << a;
-      EXPECT_LE(maxabs(g.R - so3::exp<double>(V3(xi.head<3>()))), 0.0) << a;
+      EXPECT_LE(maxabs(g.R - so3::exp<double>(V3(xi.head<3>()))), kSameFormulaTol) << a;
       // translation = J_l(Theta) rho
       EXPECT_LE((g.t - so3::left_jacobian<double>(V3(xi.head<3>())) * xi.tail<3>()).norm(), 1e-14 * (1 + a))
           << a;
