@@ -92,7 +92,8 @@ fuzz: sysdeps
 # CROSS_TRIPLE (aarch64-linux-gnu; arm-linux-gnueabihf for 32-bit) with Debian's g++ cross compiler, gtest
 # built from /usr/src/googletest for the target, and run it under qemu-user (TSE3GNC_TEST_SCALE=CROSS_SCALE);
 # then the Bennu closed loop (tests/cross/closed_loop_dump.cpp) on x86-64 and on the target, compared bit for
-# bit, with the compilers' default floating-point contraction and with -ffp-contract=off.
+# bit, with the compilers' default floating-point contraction, with -ffp-contract=off, and with that and
+# Eigen's explicit SIMD kernels off (EIGEN_DONT_VECTORIZE: Eigen's NEON pmadd is an FMA whatever the flag).
 CROSS_TRIPLE ?= aarch64-linux-gnu
 CROSS_TESTS ?= ^test_(so3|se3|lie_accuracy|parsers|no_exceptions|closed_loop)$$
 CROSS_SCALE ?= 0.1
@@ -114,13 +115,13 @@ cross: sysdeps venv
 	nice cmake --build $(CROSS_BUILD)/suite -j $(JOBS)
 	cd $(CROSS_BUILD)/suite && TSE3GNC_TEST_SCALE=$(CROSS_SCALE) ctest --output-on-failure -j $(JOBS)
 	@echo "== closed loop, x86-64 vs $(CROSS_TRIPLE) (qemu)"
-	for fp in default off; do \
-	  f=$$([ $$fp = off ] && echo -ffp-contract=off); \
+	for fp in default off novec; do \
+	  f=$$(case $$fp in off) echo -ffp-contract=off;; novec) echo -ffp-contract=off -DEIGEN_DONT_VECTORIZE;; esac); \
 	  nice g++ $(CROSS_DUMP) $$f -o $(CROSS_BUILD)/dump-host-$$fp && \
 	  nice $(CROSS_TRIPLE)-g++ $(CROSS_DUMP) $$f -static -o $(CROSS_BUILD)/dump-target-$$fp && \
 	  $(CROSS_BUILD)/dump-host-$$fp $(CROSS_BUILD)/host-$$fp.bin && \
 	  $(CROSS_QEMU) $(CROSS_BUILD)/dump-target-$$fp $(CROSS_BUILD)/target-$$fp.bin && \
-	  $(VPY) tests/cross/compare.py $(CROSS_BUILD)/host-$$fp.bin $(CROSS_BUILD)/target-$$fp.bin "fp-contract $$fp" \
+	  $(VPY) tests/cross/compare.py $(CROSS_BUILD)/host-$$fp.bin $(CROSS_BUILD)/target-$$fp.bin "variant $$fp" \
 	  || exit 1; \
 	done
 

@@ -2,7 +2,9 @@
 // central finite differences, J_l(theta) = J_r(-theta), inverse Jacobians, quaternions, projection.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -225,7 +227,9 @@ TEST(SO3, OtherScalarTypes) {
   const Vec3<float> tf(0.3f, -0.2f, 0.9f);
   const Vec3<long double> tl(0.3L, -0.2L, 0.9L);
   EXPECT_LE((so3::log<float>(so3::exp<float>(tf)) - tf).norm(), 1e-6f);
-  EXPECT_LE((so3::log<long double>(so3::exp<long double>(tl)) - tl).norm(), 1e-18L);
+  // long double is x87's 80 bits on x86-64 and IEEE quad on aarch64, but only double on 32-bit ARM.
+  const long double tol_ld = std::max(1e-18L, 10 * std::numeric_limits<long double>::epsilon());
+  EXPECT_LE((so3::log<long double>(so3::exp<long double>(tl)) - tl).norm(), tol_ld);
   EXPECT_LE((so3::left_jacobian<float>(tf) * so3::left_jacobian_inv<float>(tf) - Mat3<float>::Identity())
                 .cwiseAbs()
                 .maxCoeff(),
