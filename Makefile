@@ -9,7 +9,7 @@ BENCH_BUILD := build/bench-cpp
 SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev
 
-.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
+.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean stubs stubs-check
 .PHONY: fuzz cross bench-embedded
 
 sysdeps:
@@ -25,7 +25,7 @@ $(VENV)/.stamp: pyproject.toml
 	$(VPY) -m pip install -q --upgrade pip
 	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20"
 	$(VPY) -m pip install -q numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" "zarr>=3" \
-	    pytest hypothesis scipy mpmath ruff mypy
+	    pytest hypothesis scipy mpmath ruff mypy pybind11-stubgen
 	$(VPY) -m pip install -q "plotly>=6" "selenium>=4.11"
 	@touch $@
 
@@ -166,10 +166,20 @@ bench-embedded: sysdeps
 	@echo "== step times over $(EMB_STEPS) steps ($$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), load $$(cut -d' ' -f1-3 /proc/loadavg))"
 	$(EMB_BUILD)/embedded_steps $(EMB_STEPS)
 
-lint: sysdeps venv
+lint: sysdeps venv stubs-check
 	clang-format --dry-run -Werror $$(git ls-files '*.hpp' '*.cpp')
 	$(VENV)/bin/ruff check python tests/python cpp/bench
 	$(VENV)/bin/ruff format --check python tests/python cpp/bench
+
+# Type stubs of the compiled module, generated from it (pybind11-stubgen), never written by hand:
+# `make stubs` after changing bindings/, committed; `make lint` regenerates them and fails on a difference.
+STUBGEN = $(VPY) -m pybind11_stubgen tse3gnc._core --numpy-array-wrap-with-annotated
+stubs: py
+	rm -rf python/tse3gnc/_core && $(STUBGEN) -o python
+stubs-check: py
+	rm -rf build/stubs && $(STUBGEN) -o build/stubs
+	diff -ru python/tse3gnc/_core build/stubs/tse3gnc/_core || \
+	  { echo "stubs are stale: run make stubs and commit python/tse3gnc/_core"; exit 1; }
 
 clean:
 	rm -rf build

@@ -30,7 +30,7 @@ template <int R, int C>
 using RowMat = Eigen::Matrix<double, R, C, Eigen::RowMajor>;
 
 constexpr ssize_t kReleaseGil = 2048;  // elements: below this the release/acquire costs more than it frees
-constexpr double kRotTol = 1e-6;
+constexpr double kRotTol = so3::kRotationTol;  // the one rotation tolerance (so3.hpp)
 
 /// An input viewed as float64 C-contiguous, with the batch size implied by its trailing shape.
 struct Input {
@@ -180,8 +180,7 @@ template <ssize_t... D>
 using Dims = std::integer_sequence<ssize_t, D...>;
 
 inline bool is_rotation(const Mat3<double>& R) {
-  return (R.transpose() * R - Mat3<double>::Identity()).cwiseAbs().maxCoeff() <= kRotTol &&
-         std::abs(R.determinant() - 1.0) <= kRotTol;
+  return so3::is_rotation(R);
 }
 
 inline bool is_pose(const double* a, se3::Pose<double>& g) {

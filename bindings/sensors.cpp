@@ -71,7 +71,7 @@ struct Batch {
 
 Mat3<double> rot_at(const Arg& g, py::ssize_t i, const char* name) {
   const Mat3<double> R = Eigen::Map<const RowMat3>(g.at(i));
-  if (!py_detail::is_rotation(R))
+  if (!so3::is_rotation(R))
     throw py::value_error(std::string("argument '") + name + "' must hold rotation matrices (item " +
                           std::to_string(i) + " is not)");
   return R;

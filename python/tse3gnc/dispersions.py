@@ -40,6 +40,8 @@ from typing import Any
 
 import numpy as np
 
+from ._core.dynamics import State
+from .config import with_truth
 from .lie import so3_exp
 from .scenario import Scenario, ScenarioError
 
@@ -267,40 +269,35 @@ def _disperse_inertia(J: np.ndarray, f: np.ndarray, rel: float, rng: np.random.G
     )
 
 
-def apply(cfg: dict[str, Any], d: Draw, rng: np.random.Generator | None = None) -> dict[str, Any]:
-    """A copy of the closed-loop config (run.sim_config) with the truth-only part of the draw applied.
-
-    Initial state: cfg R0, r0, omega0, v0 (v0 in S, as the config keeps it). Parameters go to
-    cfg["truth"] = {mass, inertia, mu, c20, c22}, the keys the closed loop reads as true-only overrides;
-    a key is set only if its dispersion is enabled (and, for c20 and c22, the nominal is not zero: a
-    relative dispersion of zero is zero). Inertia redraws continue the inertia entry's stream.
-    """
-    out = dict(cfg)
-    out["R0"] = np.asarray(cfg["R0"], dtype=float) @ np.asarray(so3_exp(np.asarray(d["dtheta"], dtype=float)))
-    out["r0"] = np.asarray(cfg["r0"], dtype=float) + d["dr"]
-    out["omega0"] = np.asarray(cfg["omega0"], dtype=float) + d["domega"]
-    out["v0"] = np.asarray(cfg["v0"], dtype=float) + d["dv"]
-    truth: dict[str, Any] = dict(cfg.get("truth") or {})
+def apply(cfg: Any, d: Draw, rng: np.random.Generator | None = None) -> Any:
+    """A copy of the closed-loop configuration (a ClosedLoopConfig, run.sim_config) with the truth-only part
+    of the draw applied through tse3gnc.config.with_truth: the true initial state (R0 exp(dtheta^), r0 + dr,
+    omega0 + domega, v0 + dv, v in S as the state keeps it) and the true mass, inertia, mu, c20 and c22. A
+    parameter is set only if its dispersion is enabled (and, for c20 and c22, its nominal is not zero: a
+    relative dispersion of zero is zero). Inertia redraws continue the inertia entry's stream."""
+    x0 = State()
+    x0.R = np.asarray(cfg.x0.R) @ np.asarray(so3_exp(np.asarray(d["dtheta"], dtype=float)))
+    x0.r = np.asarray(cfg.x0.r) + d["dr"]
+    x0.omega = np.asarray(cfg.x0.omega) + d["domega"]
+    x0.v = np.asarray(cfg.x0.v) + d["dv"]
+    truth: dict[str, Any] = {}
     if d["mass"] != 1.0:
-        truth["mass"] = float(cfg["mass"]) * float(d["mass"])
+        truth["mass"] = float(cfg.body.mass) * float(d["mass"])
     if np.any(d["inertia"] != 1.0):
-        J = np.asarray(cfg["inertia"], dtype=float)
-        J = np.diag(J) if J.shape == (3,) else J
         g = d.get("_inertia_rng") or rng or np.random.default_rng(0)
+        J = np.asarray(cfg.body.inertia, dtype=float)
         truth["inertia"] = _disperse_inertia(J, np.asarray(d["inertia"]), float(d["_inertia_rel"]), g)
-    grav = cfg["gravity"]
+    field = cfg.field
     if d["mu"] != 1.0:
-        truth["mu"] = float(grav["mu"]) * float(d["mu"])
+        truth["mu"] = float(field.mu) * float(d["mu"])
     for k in ("c20", "c22"):
         if d[k] != 1.0:
-            if k not in grav:
+            if not hasattr(field, k):
                 raise DispersionError(
-                    f"[dispersions] {k}_rel: the {grav['model']!r} gravity model has no {k} to disperse "
+                    f"[dispersions] {k}_rel: the {type(field).__name__} gravity field has no {k} to disperse "
                     "(only degree2 does)"
                 )
-            if float(grav[k]) == 0.0:
-                continue  # a relative dispersion of zero is zero (and the loop's truth scale would be 0/0)
-            truth[k] = float(grav[k]) * float(d[k])
-    if truth:
-        out["truth"] = truth
-    return out
+            if float(getattr(field, k)) == 0.0:
+                continue  # a relative dispersion of zero is zero (not 0/0)
+            truth[k] = float(getattr(field, k)) * float(d[k])
+    return with_truth(cfg, x0=x0, **truth)

@@ -66,7 +66,7 @@ def replay(out: str | Path, index: int) -> RunData:
         raise ValueError(f"run {index} of {out}: seed {sim_seed} here, {int(row['sim_seed'])} in the store")
     data = closed_loop(cfg)
     summary = summarize(data, scenario.name, sim_seed, m["nav"])
-    summary.update(run=int(index), filter=cfg["filter"])
+    summary.update(run=int(index), filter=cfg.filter.name)
     got, had = summary.get("mean_nis"), float(row["mean_nis"].values)
     same = math.isnan(had) if got is None else math.isclose(got, had, rel_tol=1e-6)
     if not same:

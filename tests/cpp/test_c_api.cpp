@@ -97,14 +97,14 @@ TEST(CApi, ReproducesTheCppClosedLoopWithoutAllocating) {
     tse3gnc_loop_step(loop, z, have, &out);
     tse3gnc_sim_truth(sim, &truth, &t);
     tse3gnc_loop_error(loop, &truth, e, &nees);
-    const double* xe = &rec.est_state[18 * k];
-    for (int i = 0; i < 9; ++i) max_x = std::max(max_x, std::abs(out.estimate.R[i] - xe[i]));
+    const State<double>& xe = rec.estimate[k];
+    for (int i = 0; i < 9; ++i) max_x = std::max(max_x, std::abs(out.estimate.R[i] - xe.R(i / 3, i % 3)));
     for (int i = 0; i < 3; ++i) {
-      max_x = std::max(max_x, std::abs(out.estimate.r[i] - xe[9 + i]) / 1e3);
-      max_x = std::max(max_x, std::abs(out.estimate.omega[i] - xe[12 + i]));
-      max_x = std::max(max_x, std::abs(out.estimate.v[i] - xe[15 + i]));
+      max_x = std::max(max_x, std::abs(out.estimate.r[i] - xe.r(i)) / 1e3);
+      max_x = std::max(max_x, std::abs(out.estimate.omega[i] - xe.omega(i)));
+      max_x = std::max(max_x, std::abs(out.estimate.v[i] - xe.v(i)));
     }
-    for (int i = 0; i < 6; ++i) max_u = std::max(max_u, std::abs(out.wrench[i] - rec.u[6 * k + i]));
+    for (int i = 0; i < 6; ++i) max_u = std::max(max_u, std::abs(out.wrench[i] - rec.u[k](i)));
     max_nees = std::max(max_nees, std::abs(nees - rec.nees[k]) / rec.nees[k]);
     EXPECT_EQ(out.t, rec.t[k]);
     if (k + 1 < cpp.samples()) {

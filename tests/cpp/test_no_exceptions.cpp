@@ -95,9 +95,8 @@ void run_and_check(Loop& l, const char* name) {
   EXPECT_LT(nees, 30.0) << name;
   // The final error in the filter's coordinates lies within 4 of its own sigmas, component by component.
   const int k = l.samples() - 1;
-  for (int a = 0; a < 12; ++a)
-    EXPECT_LT(std::abs(r.err[12 * k + a]), 4 * r.sigma[12 * k + a]) << name << " " << a;
-  EXPECT_LT(r.sigma[12 * k + 3], 100.0) << name;  // better than one 100 m measurement
+  for (int a = 0; a < 12; ++a) EXPECT_LT(std::abs(r.err_filter[k](a)), 4 * r.sigma[k](a)) << name << " " << a;
+  EXPECT_LT(r.sigma[k](3), 100.0) << name;  // better than one 100 m measurement
 }
 
 TEST(NoExceptions, ClosedLoopWithEachFilter) {
@@ -112,7 +111,12 @@ TEST(NoExceptions, ClosedLoopWithEachFilter) {
   sim::ClosedLoop<gravity::Degree2<double>> plain(
       tse3gnc_test::bennu_hover(40.0, gravity::Degree2<double>(5.2, -0.0279809, 0.0051688, 282.5)));
   run_and_check(plain, "degree2");
-  EXPECT_EQ(plain.record().est_state, ukf.record().est_state);  // the variant's dispatch changes nothing
+  // the variant's dispatch changes nothing
+  ASSERT_EQ(plain.record().estimate.size(), ukf.record().estimate.size());
+  for (size_t i = 0; i < ukf.record().estimate.size(); ++i) {
+    const State<double>&a = plain.record().estimate[i], &b = ukf.record().estimate[i];
+    EXPECT_TRUE(a.R == b.R && a.r == b.r && a.omega == b.omega && a.v == b.v) << i;
+  }
 }
 
 TEST(NoExceptions, EachGravityFieldAgreesWithAReference) {

@@ -17,8 +17,19 @@ int main(int argc, char** argv) {
   const auto& r = l.record();
   std::FILE* f = std::fopen(argv[1], "wb");
   if (!f) return 1;
-  for (const auto* v : {&r.true_state, &r.est_state, &r.u, &r.nees, &r.nis})
-    std::fwrite(v->data(), sizeof(double), v->size(), f);
+  // per sample: the true and the estimated state (R row-major, r, omega, v), the wrench, NEES and NIS
+  auto put = [f](const double* p, size_t n) { std::fwrite(p, sizeof(double), n, f); };
+  for (const auto* states : {&r.truth, &r.estimate})
+    for (const auto& x : *states) {
+      const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R = x.R;
+      put(R.data(), 9);
+      put(x.r.data(), 3);
+      put(x.omega.data(), 3);
+      put(x.v.data(), 3);
+    }
+  for (const auto& u : r.u) put(u.data(), 6);
+  put(r.nees.data(), r.nees.size());
+  put(r.nis.data(), r.nis.size());
   std::fclose(f);
   std::printf("%d samples written to %s\n", l.samples(), argv[1]);
   return 0;

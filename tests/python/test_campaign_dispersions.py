@@ -108,8 +108,8 @@ def test_the_drawn_value_reaches_the_closed_loop_and_the_store(tmp_path):
     entries = dispersions.check(s)
     d = dispersions.draw(s.config["dispersions"], mc.run_seed(5, 2)[1], entries)
     cfg = sim_config(dispersions.apply_paths(s, d["paths"]))
-    assert cfg["mass"] == d["paths"]["spacecraft.mass_kg"]  # filter and controller see it (not truth-only)
-    assert cfg["method"] == d["paths"]["filter.method"]
+    assert cfg.body.mass == d["paths"]["spacecraft.mass_kg"]  # filter and controller see it (not truth-only)
+    assert cfg.method.name == d["paths"]["filter.method"]
     mc.montecarlo(s, runs=12, workers=0, out=tmp_path, seed=5, progress=False, figures=False)
     runs, _ = mc.open_campaign(tmp_path)
     assert runs["spacecraft_mass_kg"].dims == ("run",)

@@ -131,32 +131,58 @@ def test_dispersion_draws_have_the_declared_spread():
     assert np.array_equal(a["dr"], b["dr"]) and a["mass"] == 1.0 and b["mass"] != 1.0
 
 
+def _nominal_config():
+    from tse3gnc import _core
+
+    cfg = _core.sim.ClosedLoopConfig()
+    x0 = _core.dynamics.State()
+    x0.R, x0.r, x0.omega, x0.v = np.eye(3), np.array([1000.0, 0, 0]), np.zeros(3), np.zeros(3)
+    cfg.x0 = x0
+    cfg.set_body(60.0, np.diag([4.97, 6.16, 8.37]))
+    cfg.field = cfg.truth_field = _core.dynamics.Degree2(5.2, -0.03, 0.005, 282.5)
+    return cfg
+
+
 def test_dispersions_apply_to_the_truth_only():
-    cfg = {
-        "R0": np.eye(3), "r0": np.array([1000.0, 0, 0]), "omega0": np.zeros(3), "v0": np.zeros(3),
-        "mass": 60.0, "inertia": np.diag([4.97, 6.16, 8.37]),
-        "gravity": {"model": "degree2", "mu": 5.2, "c20": -0.03, "c22": 0.005, "r_ref": 282.5},
-    }  # fmt: skip
+    from tse3gnc import _core
+
+    cfg = _nominal_config()
     table = {"sigma_theta_rad": 0.2, "sigma_r_m": 10.0, "mass_rel": 0.05, "inertia_rel": 0.3, "c20_rel": 0.2}
     rng = np.random.default_rng(5)
     for _ in range(50):
         d = dispersions.draw(table, rng)
         out = dispersions.apply(cfg, d, rng)
-        R = out["R0"]
+        R = np.asarray(out.x0.R)
         assert np.allclose(R.T @ R, np.eye(3), atol=1e-14) and np.linalg.det(R) > 0
         # R0 exp(dtheta^): the relative rotation's angle is |dtheta|
-        ang = np.arccos(np.clip((np.trace(cfg["R0"].T @ R) - 1) / 2, -1, 1))
+        ang = np.arccos(np.clip((np.trace(np.asarray(cfg.x0.R).T @ R) - 1) / 2, -1, 1))
         assert ang == pytest.approx(np.linalg.norm(d["dtheta"]), rel=1e-9)
-        assert np.allclose(out["r0"] - cfg["r0"], d["dr"])
-        tr = out["truth"]
-        assert set(tr) == {"mass", "inertia", "c20"}
-        assert tr["mass"] == pytest.approx(60.0 * d["mass"])
-        ev = np.sort(np.linalg.eigvalsh(tr["inertia"]))
-        assert ev[0] + ev[1] >= ev[2] and np.allclose(tr["inertia"], tr["inertia"].T)
-        assert cfg["mass"] == 60.0 and "truth" not in cfg  # the nominal config is untouched
+        assert np.allclose(np.asarray(out.x0.r) - np.asarray(cfg.x0.r), d["dr"])
+        # the truth differs in mass, inertia and c20 only; the nominal models stay
+        tb, tf = out.truth_body, out.truth_field
+        assert tb.mass == pytest.approx(60.0 * d["mass"])
+        ev = np.sort(np.linalg.eigvalsh(tb.inertia))
+        assert ev[0] + ev[1] >= ev[2] and np.allclose(tb.inertia, np.asarray(tb.inertia).T)
+        assert not np.allclose(tb.inertia, out.body.inertia)
+        assert tf.c20 == pytest.approx(-0.03 * d["c20"]) and tf.c22 == 0.005 and tf.mu == 5.2
+        assert out.body.mass == 60.0 and out.field.c20 == -0.03
+        assert cfg.truth_body.mass == 60.0 and cfg.truth_field.c20 == -0.03  # the nominal config is untouched
+        assert np.array_equal(cfg.x0.r, [1000.0, 0, 0])
     with pytest.raises(ValueError, match="c22_rel"):
-        g = dict(cfg, gravity={"model": "point_mass", "mu": 5.2})
+        g = _nominal_config()
+        g.field = g.truth_field = _core.dynamics.PointMass(5.2)
         dispersions.apply(g, dispersions.draw({"c22_rel": 0.1}, rng))
+
+
+def test_c20_dispersion_of_a_zero_c20_leaves_it_zero():
+    # regression: a relative C20 dispersion of a body whose nominal C20 is 0 divided 0 by 0
+    from tse3gnc import _core
+
+    cfg = _nominal_config()
+    cfg.field = cfg.truth_field = _core.dynamics.Degree2(5.2, 0.0, 0.005, 282.5)
+    d = dispersions.draw({"c20_rel": 0.2, "c22_rel": 0.2}, np.random.default_rng(3))
+    out = dispersions.apply(cfg, d)
+    assert out.truth_field.c20 == 0.0 and out.truth_field.c22 == pytest.approx(0.005 * d["c22"])
 
 
 # --------------------------------------------------------------------------------------------------
@@ -260,7 +286,7 @@ def test_manifest_mismatch_is_a_clear_error(tmp_path):
     mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=1, progress=False, figures=False)
     with pytest.raises(mc.CampaignError, match=r"master seed: 1 there, 2 here"):
         mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=2, progress=False)
-    with pytest.raises(mc.CampaignError, match=r"nav: 'ukf' there, 'truth' here"):
+    with pytest.raises(mc.CampaignError, match=r"nav: 'estimate' there, 'truth' here"):
         mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=1, nav="truth", progress=False)
     other = s.with_overrides(dispersions={"mass_rel": 0.1})
     with pytest.raises(mc.CampaignError, match=r"scenario configuration"):

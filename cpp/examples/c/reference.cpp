@@ -60,12 +60,11 @@ int main(int argc, char** argv) {
   const auto& r = loop.record();
   bennu_summary sum{};
   for (int i = 0; i < loop.samples(); ++i) {
-    const double* xt = &r.true_state[18 * i];
-    const double* xe = &r.est_state[18 * i];
-    double tr = 0;
-    for (int k = 0; k < 9; ++k) tr += xt[k] * xe[k];
+    const State<double>&xt = r.truth[i], &xe = r.estimate[i];
+    const double tr = xt.R.cwiseProduct(xe.R).sum();  // trace(R_true^T R_est)
     const double att = std::acos(std::fmin(1.0, std::fmax(-1.0, (tr - 1) / 2)));
-    bennu_accumulate(&sum, r.t[i], xt + 9, xe + 9, att, r.track_dist[i], r.nees[i], r.nis[i], &r.u[6 * i]);
+    bennu_accumulate(&sum, r.t[i], xt.r.data(), xe.r.data(), att, r.track_dist[i], r.nees[i], r.nis[i],
+                     r.u[i].data());
   }
   std::printf("Bennu hover, %.0f s, C++ closed loop:\n", BENNU_DURATION);
   bennu_print(stdout, &sum, loop.samples());

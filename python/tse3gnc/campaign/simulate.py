@@ -17,9 +17,11 @@ from typing import Any
 import numpy as np
 
 from .. import dispersions
+from ..config import nav_name
 from ..results import rotation_angle, summarize
-from ..run import FILTERS, postprocess, sim_config
+from ..run import closed_loop, sim_config
 from ..scenario import Scenario
+from ..schema import SCHEMA
 from .moments import Moments
 from .seeds import run_seed
 
@@ -39,7 +41,8 @@ SCALARS = (
     "stale_rejected", "gate_recoveries",
 )  # fmt: skip
 EST_RMS = ("theta_deg", "r_m", "omega_dps", "v_mps")
-RETENTION = ("summary", "decimated", "full")
+#: What the store keeps of each run's series: the choices of the schema's [dispersions] retention key.
+RETENTION = next(k.choices for k in SCHEMA["dispersions"] if k.name == "retention")
 #: The other per-run variables that are neither outcomes nor dispersed values (store_s: added by the store).
 BOOKKEEPING = (
     "run", "sim_seed", "completed", "collided", "nis_dof", "samples", "setup_s", "loop_s", "post_s",
@@ -58,12 +61,12 @@ class Grid:
 
     @classmethod
     def of(cls, scenario: Scenario, retention: str | None = None, decimate: int = 10) -> Grid:
-        cfg = scenario.config
-        k = int(round(cfg["duration_s"] / cfg["filter_dt_s"])) + 1
-        ret = retention or str(cfg["dispersions"].get("retention", "decimated"))
+        top = scenario.top
+        k = int(round(top.duration_s / top.filter_dt_s)) + 1
+        ret = retention or str(scenario.dispersions.retention)  # the schema's default: "decimated"
         if ret not in RETENTION:
             raise ValueError(f"argument 'retention' must be one of {', '.join(RETENTION)}, got {ret!r}")
-        return cls(K=k, dt=float(cfg["filter_dt_s"]), retention=ret, decimate=int(decimate))
+        return cls(K=k, dt=float(top.filter_dt_s), retention=ret, decimate=int(decimate))
 
     @property
     def time(self) -> np.ndarray:
@@ -81,20 +84,12 @@ class Grid:
         return Moments(fields, extrema=SERIES)
 
 
-def closed_loop(cfg: dict[str, Any]) -> dict[str, np.ndarray]:
-    """The C++ closed loop for one config, post-processed as run.run does."""
-    from .. import _core
-
-    loop = getattr(_core.sim, FILTERS[cfg["filter"]])(cfg)  # the scenario's [filter] type
-    loop.advance(loop.steps_total)
-    return postprocess(loop.results(), cfg)
-
-
 def resolve_nav(scenario: Scenario, nav: str | None) -> str:
-    """The campaign's nav mode: the argument ("ukf" or "truth") or the scenario's [filter] nav."""
-    if nav is not None and nav not in ("ukf", "truth"):
-        raise ValueError(f"argument 'nav' must be 'ukf' or 'truth', got {nav!r}")
-    return nav or str(scenario.config["filter"]["nav"])
+    """The campaign's nav mode, canonical ("estimate" or "truth"): the argument ("ukf" is accepted, the
+    former name of "estimate") or the scenario's [filter] nav."""
+    if nav is not None and nav not in ("estimate", "ukf", "truth"):
+        raise ValueError(f"argument 'nav' must be 'estimate' (or 'ukf') or 'truth', got {nav!r}")
+    return nav_name(nav or scenario.filter.nav)
 
 
 def _num(x: Any) -> float:
@@ -107,12 +102,12 @@ def run_config(
     index: int,
     nav: str | None = None,
     paths: list[dispersions.Entry] | None = None,
-) -> tuple[dict[str, Any], dispersions.Draw, int]:
+) -> tuple[Any, dispersions.Draw, int]:
     """(closed-loop config, dispersion draw, simulation seed) of run `index` with master seed `seed`."""
     if paths is None:
         paths = dispersions.entries(scenario)
     sim_seed, rng = run_seed(seed, index)
-    d = dispersions.draw(scenario.config.get("dispersions"), rng, paths)
+    d = dispersions.draw(scenario.config["dispersions"], rng, paths)
     dispersed = dispersions.apply_paths(scenario, d["paths"])
     cfg = dispersions.apply(sim_config(dispersed, seed=sim_seed, nav=resolve_nav(scenario, nav)), d)
     return cfg, d, sim_seed
@@ -156,7 +151,7 @@ def simulate(
     row.update({f"est_rms_{k}": float(s["est_rms"][k]) for k in EST_RMS})
     row["completed"] = str(s["termination"]) == "completed"
     row["collided"] = bool(s["collided"])
-    row["nis_dof"] = len(np.atleast_1d(cfg["R_sigma"]))
+    row["nis_dof"] = len(np.atleast_1d(cfg.R_sigma))
     row["samples"] = len(data["t"])
     for name, var in dispersions.FIXED.values():
         row[var] = np.asarray(d[name], dtype=float)

@@ -73,7 +73,7 @@ inline Mat6<S> gravity_wrench_jacobian(const Field& f, const RigidBody<S>& body,
       }
     const Mat3<S> K = R_SB * (S(0.5) * (C + C.transpose())) * R_SB.transpose();
     Vec3<S> g = gravity::detail::point_mass_coupling_gradient<S>(f.mu(), r_B, K);
-    if constexpr (dynamics::detail::has_coupling<Field, S>::value) g += f.coupling_gradient(r_B, K);
+    g += f.coupling_gradient(r_B, K);  // every field provides it (field.hpp; zero for a point mass)
     D.row(i) = g.transpose();
   }
   D6.template block<3, 3>(0, 3) = D * R_SB;
