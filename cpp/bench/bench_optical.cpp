@@ -135,8 +135,8 @@ void updates(const char* name, Setup& s) {
   };
   bench::report((n + "_camera" + std::to_string(img.count) + "_update").c_str(),
                 bench::ns_per_call(cam_update, 300, 7) / 1000, "us");
-  bench::report((n + "_camera" + std::to_string(img.count) + "_update_cpu").c_str(), cpu_per_call(cam_update, 500),
-                "us");
+  bench::report((n + "_camera" + std::to_string(img.count) + "_update_cpu").c_str(),
+                cpu_per_call(cam_update, 500), "us");
   const auto ret = sensors::altimeter_predict(s.suite.altimeter, s.shape, x, R_NB);
   const auto am = filter::AltimeterMeasurement<double>::make(s.suite.altimeter, s.shape, R_NB, x, ret);
   auto alt_update = [&] {
@@ -171,12 +171,14 @@ void run300(Setup& s) {
   const Model m = bennu();
   timespec c0{}, c1{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
-  const auto r = sim::optical_monte_carlo<kMax, filter::Ekf<Model>>(c, m, s.suite, Make<filter::Ekf<Model>>{});
+  const auto r =
+      sim::optical_monte_carlo<kMax, filter::Ekf<Model>>(c, m, s.suite, Make<filter::Ekf<Model>>{});
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
   bench::keep(r.mean_nees);
   bench::report("optical_nav_300s_ekf_cpu", cpu_us(c0, c1, 1) / 1e6, "s");
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
-  const auto u = sim::optical_monte_carlo<kMax, filter::Ukf<Model>>(c, m, s.suite, Make<filter::Ukf<Model>>{});
+  const auto u =
+      sim::optical_monte_carlo<kMax, filter::Ukf<Model>>(c, m, s.suite, Make<filter::Ukf<Model>>{});
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
   bench::keep(u.mean_nees);
   bench::report("optical_nav_300s_ukf_cpu", cpu_us(c0, c1, 1) / 1e6, "s");
@@ -187,7 +189,8 @@ void sweep_point(const char* what, double value, Setup& s, int runs, double dura
   c.runs = runs;
   c.duration = duration;
   const Model m = bennu();
-  const auto r = sim::optical_monte_carlo<kMax, filter::Ekf<Model>>(c, m, s.suite, Make<filter::Ekf<Model>>{});
+  const auto r =
+      sim::optical_monte_carlo<kMax, filter::Ekf<Model>>(c, m, s.suite, Make<filter::Ekf<Model>>{});
   std::printf(
       "SWEEP %s=%g runs=%d T=%.0fs landmarks/image=%.1f rms_r=%.3f m (sigma %.3f) rms_v=%.2e m/s (%.2e) "
       "rms_theta=%.2e rad rms_b=%.2e rad/s (%.2e) NEES=%.2f [%.2f, %.2f] NIS/dof cam=%.3f alt=%.3f st=%.3f "

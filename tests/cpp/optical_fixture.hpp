@@ -8,13 +8,13 @@
 #include <Eigen/Core>
 #include <random>
 
-#include "tse3gnc/dynamics/gravity/degree2.hpp"
-#include "tse3gnc/filter/consistency.hpp"
-#include "test_alloc_counter.hpp"
 #include "sensors_fixture.hpp"
+#include "test_alloc_counter.hpp"
+#include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/wrench.hpp"
 #include "tse3gnc/filter/altimeter_measurement.hpp"
 #include "tse3gnc/filter/camera_measurement.hpp"
+#include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/gyro_bias_model.hpp"
 #include "tse3gnc/filter/gyro_measurement.hpp"
 #include "tse3gnc/filter/star_tracker_measurement.hpp"

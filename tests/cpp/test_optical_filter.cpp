@@ -40,8 +40,8 @@ typename Mo::State as_state(const State<double>& x, const Vec3<double>& b) {
 template <class Mo>
 Eigen::Matrix<double, Mo::N, 1> error_scale() {
   Eigen::Matrix<double, Mo::N, 1> d;
-  d.template head<12>() << Vec3<double>::Constant(1e-3), Vec3<double>::Constant(10), Vec3<double>::Constant(1e-4),
-      Vec3<double>::Constant(1e-2);
+  d.template head<12>() << Vec3<double>::Constant(1e-3), Vec3<double>::Constant(10),
+      Vec3<double>::Constant(1e-4), Vec3<double>::Constant(1e-2);
   if constexpr (Mo::N == 15) d.template tail<3>().setConstant(5e-6);
   return d;
 }
@@ -57,9 +57,10 @@ double jacobian_error(const Mo& m, const typename Mo::State& x, const Meas& meas
   for (int j = 0; j < Mo::N; ++j) {
     Eigen::Matrix<double, Mo::N, 1> e = Eigen::Matrix<double, Mo::N, 1>::Zero();
     e(j) = 1e-5 * D(j);
-    Hfd.col(j) = (meas.residual(m, meas.predict(m, m.retract(x, e), g), z0, g) -
-                  meas.residual(m, meas.predict(m, m.retract(x, Eigen::Matrix<double, Mo::N, 1>(-e)), g), z0, g)) /
-                 (2 * e(j));
+    Hfd.col(j) =
+        (meas.residual(m, meas.predict(m, m.retract(x, e), g), z0, g) -
+         meas.residual(m, meas.predict(m, m.retract(x, Eigen::Matrix<double, Mo::N, 1>(-e)), g), z0, g)) /
+        (2 * e(j));
   }
   const Eigen::Matrix<double, G, Mo::N> H = meas.jacobian(m, x, g);
   return ((H - Hfd) * D.asDiagonal()).cwiseAbs().maxCoeff() / (Hfd * D.asDiagonal()).cwiseAbs().maxCoeff();
@@ -95,8 +96,9 @@ TYPED_TEST(SensorJacobians, MatchCentralDifferencesInTheModelsCoordinates) {
     const double t = 100.0 * k;
     const Mat3<double> R_NB = dynamics::rotation_NB(s.spin_rate, t);
     Image img;
-    const Status cs = sensors::camera_image<double, kMaxLandmarks>(
-        s.camera, *s.shape, s.map, x, R_NB, sun_behind(x), Eigen::Matrix<double, 2, kMaxLandmarks>::Zero(), img);
+    const Status cs =
+        sensors::camera_image<double, kMaxLandmarks>(s.camera, *s.shape, s.map, x, R_NB, sun_behind(x),
+                                                     Eigen::Matrix<double, 2, kMaxLandmarks>::Zero(), img);
     ASSERT_EQ(cs, Status::ok);
     ASSERT_GT(img.count, 5);
     landmarks += img.count;
@@ -112,9 +114,10 @@ TYPED_TEST(SensorJacobians, MatchCentralDifferencesInTheModelsCoordinates) {
     worst_st = std::max(worst_st, jacobian_error(m, x, filter::StarTrackerMeasurement<double>{&tr}, 0));
     worst_gyro = std::max(worst_gyro, jacobian_error(m, x, filter::GyroMeasurement<double>{&s.gyro, 0.1}, 0));
   }
-  std::printf("Jacobian vs central differences (scaled, %d landmarks): camera %.2e, altimeter %.2e, "
-              "star tracker %.2e, gyro %.2e\n",
-              landmarks, worst_cam, worst_alt, worst_st, worst_gyro);
+  std::printf(
+      "Jacobian vs central differences (scaled, %d landmarks): camera %.2e, altimeter %.2e, "
+      "star tracker %.2e, gyro %.2e\n",
+      landmarks, worst_cam, worst_alt, worst_st, worst_gyro);
   EXPECT_LT(worst_cam, 1e-6);
   EXPECT_LT(worst_alt, 1e-6);
   EXPECT_LT(worst_st, 1e-6);
@@ -153,9 +156,10 @@ TYPED_TEST(BiasModel, RetractLiftPropagateAndTransitionMatchCentralDifferences) 
   for (int j = 0; j < 15; ++j) {
     Vec15<double> e = Vec15<double>::Zero();
     e(j) = 1e-5 * D(j);
-    Ffd.col(j) = (m.lift(x1, m.propagate(m.retract(x, e), u, Vec15<double>::Zero(), t, dt, st)) -
-                  m.lift(x1, m.propagate(m.retract(x, Vec15<double>(-e)), u, Vec15<double>::Zero(), t, dt, st))) /
-                 (2 * e(j));
+    Ffd.col(j) =
+        (m.lift(x1, m.propagate(m.retract(x, e), u, Vec15<double>::Zero(), t, dt, st)) -
+         m.lift(x1, m.propagate(m.retract(x, Vec15<double>(-e)), u, Vec15<double>::Zero(), t, dt, st))) /
+        (2 * e(j));
     Gfd.col(j) = (m.lift(x1, m.propagate(x, u, e, t, dt, st)) -
                   m.lift(x1, m.propagate(x, u, Vec15<double>(-e), t, dt, st))) /
                  (2 * e(j));
@@ -229,16 +233,16 @@ const char* filter_name<filter::Ukf<BModel>>() {
 
 void print(const char* name, const sim::OpticalMcResult<double>& r, int runs) {
   std::printf(
-      "%s optical MC (%d runs): time-avg NEES %.2f, second half %.2f [95%% %.2f, %.2f] (15 dof), steps inside "
+      "%s optical MC (%d runs): time-avg NEES %.2f, second half %.2f [95%% %.2f, %.2f] (15 dof), steps "
+      "inside "
       "%.0f%% (second half %.0f%%), max %.1f; "
       "NIS/dof gyro %.3f, star tracker %.3f, altimeter %.3f, camera %.3f [band camera %.3f, %.3f]; "
       "%.1f landmarks/image, %ld gated of %ld images; end RMS r %.3f m (sigma %.3f), v %.2e m/s (%.2e), "
       "theta %.2e rad (%.2e), bias %.2e rad/s (%.2e; initial %.2e); not ok %ld\n",
       name, runs, r.mean_nees, r.mean_nees_late, r.lo, r.hi, 100 * r.frac_inside, 100 * r.frac_inside_late,
-      r.max_avg_nees, r.gyro.per_dof(),
-      r.tracker.per_dof(), r.altimeter.per_dof(), r.camera.per_dof(), r.camera.lo, r.camera.hi,
-      r.mean_landmarks, r.gated_landmarks, r.images, r.rms_r, r.sig_r, r.rms_v, r.sig_v, r.rms_theta,
-      r.sig_theta, r.rms_b, r.sig_b, r.sig_b0, r.not_ok);
+      r.max_avg_nees, r.gyro.per_dof(), r.tracker.per_dof(), r.altimeter.per_dof(), r.camera.per_dof(),
+      r.camera.lo, r.camera.hi, r.mean_landmarks, r.gated_landmarks, r.images, r.rms_r, r.sig_r, r.rms_v,
+      r.sig_v, r.rms_theta, r.sig_theta, r.rms_b, r.sig_b, r.sig_b0, r.not_ok);
 }
 
 /// Consistency once the initial transient (a 10 m prior linearized on a rough surface) has passed: the
@@ -287,9 +291,10 @@ TYPED_TEST(OpticalFilter, SunSetGrowsTheCovarianceStaysConsistentAndRecovers) {
   const auto r = sim::optical_monte_carlo<kMaxLandmarks, TypeParam>(h.c, m, h.suite, MakeFilter<TypeParam>{});
   print(filter_name<TypeParam>(), r, h.c.runs);
   const auto at = [&](double t) { return r.sigma_r[static_cast<size_t>(std::lround(t / h.c.dt)) - 1]; };
-  std::printf("Sun set at %.0f s for 60 s: position sigma %.3f m before, %.3f m at the end of the dark, %.3f m "
-              "at the end; run-avg NEES in the dark %.2f, after %.2f [95%% %.2f, %.2f]\n",
-              lit, at(lit), at(lit + 60), at(h.c.duration), r.nees_sunset, r.nees_after, r.lo, r.hi);
+  std::printf(
+      "Sun set at %.0f s for 60 s: position sigma %.3f m before, %.3f m at the end of the dark, %.3f m "
+      "at the end; run-avg NEES in the dark %.2f, after %.2f [95%% %.2f, %.2f]\n",
+      lit, at(lit), at(lit + 60), at(h.c.duration), r.nees_sunset, r.nees_after, r.lo, r.hi);
   EXPECT_EQ(r.sunset_images_with_landmarks, 0) << "the Sun behind the body: no landmark lit";
   EXPECT_GT(at(lit + 60), 1.5 * at(lit));
   EXPECT_LT(at(h.c.duration), 1.3 * at(lit));
@@ -311,8 +316,8 @@ TYPED_TEST(OpticalFilter, OneBadLandmarkIsGatedAndTheOthersUsed) {
   Image img;
   Eigen::Matrix<double, 2, kMaxLandmarks> noise;
   for (int j = 0; j < kMaxLandmarks; ++j) noise.col(j) = normal_draws<2>(rng);
-  const Status cs =
-      sensors::camera_image<double, kMaxLandmarks>(h.s.camera, *h.s.shape, h.s.map, xt, R_NB, h.c.sun_N, noise, img);
+  const Status cs = sensors::camera_image<double, kMaxLandmarks>(h.s.camera, *h.s.shape, h.s.map, xt, R_NB,
+                                                                 h.c.sun_N, noise, img);
   ASSERT_EQ(cs, Status::ok);
   ASSERT_GT(img.count, 10);
   const int bad = 3;
@@ -338,9 +343,10 @@ TYPED_TEST(OpticalFilter, OneBadLandmarkIsGatedAndTheOthersUsed) {
   // differs in order, so compare to the accuracy of sequential vs reordered processing (linear: equal).
   const Vec15<double> d = f.model().lift(g.state(), f.state());
   const double dn = d.cwiseQuotient(g.covariance().diagonal().cwiseSqrt()).cwiseAbs().maxCoeff();
-  std::printf("one bad landmark of %d: gated %d, NIS %.2f over %d dof (reference %.2f over %d); state vs "
-              "reference %.2e sigma\n",
-              img.count, r.gated_groups, r.nis, r.dof, rr.nis, rr.dof, dn);
+  std::printf(
+      "one bad landmark of %d: gated %d, NIS %.2f over %d dof (reference %.2f over %d); state vs "
+      "reference %.2e sigma\n",
+      img.count, r.gated_groups, r.nis, r.dof, rr.nis, rr.dof, dn);
   EXPECT_LT(dn, 1e-3);
   EXPECT_NEAR(r.nis, rr.nis, 1e-3 * rr.nis);
   // Without the gate the bad landmark is used and pulls the estimate off.
@@ -348,7 +354,9 @@ TYPED_TEST(OpticalFilter, OneBadLandmarkIsGatedAndTheOthersUsed) {
   TypeParam u(m, x, P, h.c.Q, Mat12<double>::Identity());
   const auto ru = u.update(meas, meas.rows(img));
   EXPECT_EQ(ru.gated_groups, 0);
-  const double du = f.model().lift(g.state(), u.state()).cwiseQuotient(g.covariance().diagonal().cwiseSqrt())
+  const double du = f.model()
+                        .lift(g.state(), u.state())
+                        .cwiseQuotient(g.covariance().diagonal().cwiseSqrt())
                         .cwiseAbs()
                         .maxCoeff();
   EXPECT_GT(du, 1.0);

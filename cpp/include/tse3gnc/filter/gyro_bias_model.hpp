@@ -69,7 +69,8 @@ struct GyroBiasModel : Base {
     e.template tail<3>() = x.b - x_hat.b;
     return e;
   }
-  State propagate(const State& x, const Input& u, const Vec15<S>& w, S t, S dt, Status& status) const noexcept {
+  State propagate(const State& x, const Input& u, const Vec15<S>& w, S t, S dt,
+                  Status& status) const noexcept {
     const tse3gnc::State<S> y = Base::propagate(x, u, Vec12<S>(w.template head<12>()), t, dt, status);
     if (status != Status::ok) return x;
     return State(y, Vec3<S>(x.b + w.template tail<3>()));

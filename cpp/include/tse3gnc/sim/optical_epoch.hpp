@@ -39,9 +39,9 @@ namespace tse3gnc::sim {
 /// The optical sensor suite (setup-time objects referenced by pointer; they outlive the run).
 template <class S>
 struct OpticalSuite {
-  const geometry::Shape<S>* shape = nullptr;            ///< visibility and altimetry (the truth's shape)
-  const sensors::LandmarkMap<S>* map = nullptr;         ///< the filter's (nominal) map
-  const sensors::LandmarkMap<S>* truth_map = nullptr;   ///< the map with its error (the truth's)
+  const geometry::Shape<S>* shape = nullptr;           ///< visibility and altimetry (the truth's shape)
+  const sensors::LandmarkMap<S>* map = nullptr;        ///< the filter's (nominal) map
+  const sensors::LandmarkMap<S>* truth_map = nullptr;  ///< the map with its error (the truth's)
   sensors::Camera<S> camera{};
   sensors::Altimeter<S> altimeter{};
   sensors::StarTracker<S> tracker{};
@@ -65,9 +65,9 @@ struct SensorUpdate {
 template <class S>
 struct OpticalEpoch {
   SensorUpdate<S> gyro, tracker, altimeter, camera;
-  int landmarks_seen = 0;      ///< landmarks visible in the image (before the Max truncation)
-  int landmarks_used = 0;      ///< landmarks in the update (not gated)
-  int landmarks_gated = 0;     ///< landmarks rejected by their gate
+  int landmarks_seen = 0;   ///< landmarks visible in the image (before the Max truncation)
+  int landmarks_used = 0;   ///< landmarks in the update (not gated)
+  int landmarks_gated = 0;  ///< landmarks rejected by their gate
   bool altimeter_return = false;
   S altimeter_range = std::numeric_limits<S>::quiet_NaN();  ///< measured range [m] (NaN: no return)
 };
@@ -112,14 +112,15 @@ inline Status optical_epoch(Filter& f, const OpticalSuite<S>& suite, const State
   }
   if ((out.tracker.due = due(suite.tracker_every))) {
     const filter::StarTrackerMeasurement<S> meas{&suite.tracker};
-    const auto r = f.update(meas, meas.rows(sensors::star_tracker_measure<S>(suite.tracker, x_true, n_tracker)));
+    const auto r =
+        f.update(meas, meas.rows(sensors::star_tracker_measure<S>(suite.tracker, x_true, n_tracker)));
     detail::record(out.tracker, r);
     keep(r.status);
   }
   if ((out.camera.due = due(suite.camera_every))) {
     sensors::CameraImage<S, Max> img;
-    const Status cs = sensors::camera_image<S, Max>(suite.camera, *suite.shape, *suite.truth_map, x_true, R_NB,
-                                                    sun_N, n_px, img);
+    const Status cs = sensors::camera_image<S, Max>(suite.camera, *suite.shape, *suite.truth_map, x_true,
+                                                    R_NB, sun_N, n_px, img);
     keep(cs);
     out.landmarks_seen = img.candidates;
     if (img.count > 0) {
@@ -136,7 +137,8 @@ inline Status optical_epoch(Filter& f, const OpticalSuite<S>& suite, const State
         sensors::altimeter_measure<S>(suite.altimeter, *suite.shape, x_true, R_NB, n_alt);
     out.altimeter_return = z.valid;
     out.altimeter_range = z.range;
-    const auto meas = filter::AltimeterMeasurement<S>::make(suite.altimeter, *suite.shape, R_NB, f.state(), z);
+    const auto meas =
+        filter::AltimeterMeasurement<S>::make(suite.altimeter, *suite.shape, R_NB, f.state(), z);
     if (meas.valid) {
       const auto r = f.update(meas, Eigen::Matrix<S, 1, 1>(z.range));
       detail::record(out.altimeter, r);

@@ -23,8 +23,8 @@ template <class S>
 struct OpticalMcConfig {
   int runs = 100;
   S duration = S(120), dt = S(0.1);
-  Eigen::Matrix<S, 15, 15> P0, Q;  ///< initial covariance; process noise per step (bias: K^2 dt)
-  State<S> x0;                     ///< the nominal initial state (the filter's initial estimate's mean)
+  Eigen::Matrix<S, 15, 15> P0, Q;    ///< initial covariance; process noise per step (bias: K^2 dt)
+  State<S> x0;                       ///< the nominal initial state (the filter's initial estimate's mean)
   Vec3<S> sun_N = Vec3<S>::UnitX();  ///< the Sun direction (unit, in N)
   S sunset_start = S(-1), sunset_end = S(-1);  ///< [s]: the Sun behind the body (-sun_N) in [start, end)
   std::uint64_t seed = 1;
@@ -47,10 +47,10 @@ struct OpticalMcResult {
   std::vector<double> avg_nees;  ///< run-averaged NEES per epoch
   std::vector<double> sigma_r;   ///< run-averaged sqrt(trace P_rr / 3) per epoch [m]
   SensorStats<S> gyro, tracker, altimeter, camera;
-  double rms_r = 0, rms_v = 0, rms_theta = 0, rms_b = 0;      ///< RMS errors at the end (per axis)
-  double sig_r = 0, sig_v = 0, sig_theta = 0, sig_b = 0;      ///< filter sigmas at the end (RMS per axis)
-  double sig_b0 = 0;                                          ///< initial bias sigma (per axis)
-  double mean_landmarks = 0;                                  ///< landmarks used per image (lit periods)
+  double rms_r = 0, rms_v = 0, rms_theta = 0, rms_b = 0;  ///< RMS errors at the end (per axis)
+  double sig_r = 0, sig_v = 0, sig_theta = 0, sig_b = 0;  ///< filter sigmas at the end (RMS per axis)
+  double sig_b0 = 0;                                      ///< initial bias sigma (per axis)
+  double mean_landmarks = 0;                              ///< landmarks used per image (lit periods)
   long images = 0, empty_images = 0, sunset_images_with_landmarks = 0, not_ok = 0, gated_landmarks = 0;
   double nees_sunset = 0, nees_after = 0;  ///< run-avg NEES averaged over the Sun-set window and after it
 };
@@ -78,8 +78,8 @@ OpticalMcResult<S> optical_monte_carlo(const OpticalMcConfig<S>& c, const TruthM
   long lit_images = 0;
   for (int run = 0; run < c.runs; ++run) {
     const filter::BiasedState<S> x_hat0(c.x0, Vec3<S>::Zero());
-    filter::BiasedState<S> xt =
-        truth.retract(x_hat0, Eigen::Matrix<S, 15, 1>(L0.matrixL() * rng.normal_vector<15>().template cast<S>()));
+    filter::BiasedState<S> xt = truth.retract(
+        x_hat0, Eigen::Matrix<S, 15, 1>(L0.matrixL() * rng.normal_vector<15>().template cast<S>()));
     Filter f = make(model, x_hat0, c.P0, c.Q);
     S t = S(0);
     for (long k = 0; k < steps; ++k) {
@@ -89,7 +89,8 @@ OpticalMcResult<S> optical_monte_carlo(const OpticalMcConfig<S>& c, const TruthM
       t += c.dt;
       if (st != Status::ok || f.predict(Vec6<S>::Zero(), c.dt) != Status::ok) ++out.not_ok;
       OpticalEpoch<S> e;
-      if (optical_epoch<Max>(f, suite, xt, xt.b, k, t, c.dt, sun_at(c, t), rng, e) != Status::ok) ++out.not_ok;
+      if (optical_epoch<Max>(f, suite, xt, xt.b, k, t, c.dt, sun_at(c, t), rng, e) != Status::ok)
+        ++out.not_ok;
       auto add = [](SensorStats<S>& s, const SensorUpdate<S>& u) {
         if (!u.updated) return;
         s.nis += static_cast<double>(u.nis);
