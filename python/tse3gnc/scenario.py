@@ -1,4 +1,4 @@
-"""Scenario files: TOML, validated on load, converted once to SI (DESIGN.md sections 2, 9, 10).
+"""Scenario files: TOML, validated on load, converted once to SI (docs/design.md sections 2, 9, 10).
 
 A scenario is a TOML file with the tables ``[body]``, ``[gravity]``, ``[spacecraft]``, ``[initial]``,
 ``[guidance]``, ``[control]``, ``[sensors]``, ``[process_noise]``, ``[filter]`` and optionally ``[faults]``
@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import copy
 import math
+import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import tomllib
 
 __all__ = ["Scenario", "ScenarioError", "scenario_dir", "list_scenarios"]
 
@@ -207,6 +207,9 @@ _SCHEMA: dict[str, list[_Key]] = {
         _Key("c20_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
         _Key("c22_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
         _Key("mu_rel", "float", required=False, default=0.0, check=_prob, expect="in [0, 1)"),
+        _Key(
+            "retention", "str", required=False, default="decimated", choices=("summary", "decimated", "full")
+        ),
     ],
 }
 
@@ -498,7 +501,10 @@ class Scenario:
                     raise ScenarioError(f"[{table}]: missing table")
             if not isinstance(sub, Mapping):
                 raise ScenarioError(f"[{table}]: expected a table, got {sub!r}")
-            cfg[table] = _parse_table(sub, table)
+            paths = {k: v for k, v in sub.items() if table == "dispersions" and "." in k}
+            cfg[table] = _parse_table({k: v for k, v in sub.items() if k not in paths}, table)
+            if table == "dispersions":  # "table.key" entries disperse any key: tse3gnc.dispersions
+                cfg[table]["paths"] = copy.deepcopy(paths)
         _validate(cfg)
         return cls(config=cfg, source=source, raw=copy.deepcopy(dict(raw)))
 

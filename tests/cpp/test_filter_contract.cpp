@@ -61,7 +61,7 @@ class FilterContract : public ::testing::Test {
 };
 
 using Filters = ::testing::Types<filter::Ukf<Model>, filter::Ekf<Model>, filter::Iekf<Model>>;
-TYPED_TEST_SUITE(FilterContract, Filters);
+TYPED_TEST_SUITE(FilterContract, Filters, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(FilterContract, NonFiniteOrInvalidInputIsRejectedWithTheStateUntouched) {
   TypeParam f = this->make();
@@ -171,7 +171,8 @@ TYPED_TEST(FilterContract, NoHeapAllocationOver1000Steps) {
   TypeParam f = this->make();
   PositionFixes<2> fixes;
   const Vec12<double> z = this->z_true();
-  const Eigen::Matrix<double, 6, 1> zf = (Eigen::Matrix<double, 6, 1>() << z.segment<3>(3), z.segment<3>(3)).finished();
+  const Eigen::Matrix<double, 6, 1> zf =
+      (Eigen::Matrix<double, 6, 1>() << z.segment<3>(3), z.segment<3>(3)).finished();
   const long before = tse3gnc_test::allocations();
   for (int k = 0; k < 1000; ++k) {
     f.predict(Vec6<double>::Zero(), 0.1);
@@ -202,7 +203,7 @@ TYPED_TEST(FilterContract, GroupsAreGatedOneByOneAndInactiveOnesIgnored) {
   EXPECT_EQ(res.gated_groups, 1);
   EXPECT_EQ(res.dof, 6);
   EXPECT_NE(g.state().r, r);
-  EXPECT_GT(res.residual.segment<3>(3).norm(), 800) << "a gated group's innovation is reported";
+  EXPECT_GT(res.residual.template segment<3>(3).norm(), 800) << "a gated group's innovation is reported";
   // The same with group 1 inactive (and NaN in its rows, which an inactive group may hold) gives the same.
   PositionFixes<3> two = fixes;
   two.on[1] = false;
