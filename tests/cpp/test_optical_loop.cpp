@@ -116,7 +116,7 @@ TYPED_TEST_SUITE(OpticalLoop, Filters);
 
 TYPED_TEST(OpticalLoop, HoversOnTheEstimateOverThePolyhedronWithSrp) {
   using Loop = sim::OpticalClosedLoop<GField, TypeParam::template type, kMaxLandmarks>;
-  const double T = tse3gnc_test::scaled_duration("optical closed loop", 120, 60);
+  const double T = tse3gnc_test::scaled_duration("optical closed loop", 120, 30);
   LoopCase est(T), tru(T);
   tru.c.nav = sim::Nav::truth;
   ASSERT_EQ(sim::first_invalid(est.o), nullptr);

@@ -207,7 +207,7 @@ class OpticalClosedLoop {
       if (st == Status::ok) st = se;
     }
     const BState& xh = f_.state();
-    const State<double>& xn = cfg_.nav == Nav::ukf ? static_cast<const State<double>&>(xh) : x_;
+    const State<double>& xn = cfg_.nav == Nav::truth ? static_cast<const State<double>&>(x_) : xh;
     const Reference<double> ref =
         std::visit([&](const auto& g) { return g.reference(t, xn); }, cfg_.guidance);
     Vec6<double> gw = Vec6<double>::Zero();
