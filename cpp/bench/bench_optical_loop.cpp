@@ -8,8 +8,11 @@
 //   optical
 //                      loop (EKF, UKF) and of sim::ClosedLoop (UKF) on the same truth with the paper's
 //                      full-state sensor and with bennu_realistic's, the filter's Q the same in all
-//   --descent          DESCENT lines: from the 1 km hover to a point 250 m above the surface (600 s, EKF):
-//                      landmarks seen and altimeter range against time, the hover at the end
+//   --descent [T F a]  DESCENT lines: from the 1 km hover to a point 250 m above the surface (T s, EKF, force
+//                      limit F N): landmarks seen and altimeter range against time. a > 0: translational
+//                      gains for a critically damped approach whose linear demand stays below a F / m over
+//                      the 750 m step (k12 = k22 = sqrt(0.99 K), kappa = 0.01 K, K = a F / (m 750 m)); a = 0:
+//                      the hover's gains
 //   --sunset [runs]    SUNSET line: the navigation Monte Carlo (EKF) with the Sun behind the body for 60 s
 // The mesh is read from $TSE3GNC_DATA_DIR or scenarios/data next to this file.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -125,19 +128,32 @@ struct Acc {
   }
 };
 
-/// Second-half accumulation: r and v errors from the states (18 wide: R, r, omega, v).
+/// Second-half accumulation of a record whose errors come from states (r in N, v in S).
+void add_sample(Acc& a, double track, double nees, const State<double>& xt, const State<double>& xe) {
+  a.track += track * track;
+  a.nees += nees;
+  a.pos += (xt.r - xe.r).squaredNorm() / 3;
+  a.vel += (xt.R * xt.v - xe.R * xe.v).squaredNorm() / 3;
+  ++a.n;
+}
+
 template <class Rec>
-void accumulate(Acc& a, const Rec& r, int K) {
-  for (int i = K / 2; i < K; ++i, ++a.n) {
-    a.track += r.track_dist[i] * r.track_dist[i];
-    a.nees += r.nees[i];
-    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rt(&r.true_state[18 * i]),
-        Re(&r.est_state[18 * i]);
-    const Eigen::Map<const Vec3<double>> rt(&r.true_state[18 * i + 9]), re(&r.est_state[18 * i + 9]),
-        vt(&r.true_state[18 * i + 15]), ve(&r.est_state[18 * i + 15]);
-    a.pos += (rt - re).squaredNorm() / 3;
-    a.vel += (Rt * vt - Re * ve).squaredNorm() / 3;
-  }
+void accumulate(Acc& a, const Rec& r, int K) {  // OpticalClosedLoop's record
+  for (int i = K / 2; i < K; ++i) add_sample(a, r.track_dist[i], r.nees[i], r.truth[i], r.estimate[i]);
+}
+
+/// ClosedLoop's record (18-wide rows: R row-major, r, omega, v).
+template <class Rec>
+void accumulate_flat(Acc& a, const Rec& r, int K) {
+  auto state = [](const std::vector<double>& v, int i) {
+    State<double> x;
+    x.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&v[18 * i]);
+    x.r = Eigen::Map<const Vec3<double>>(&v[18 * i + 9]);
+    x.v = Eigen::Map<const Vec3<double>>(&v[18 * i + 15]);
+    return x;
+  };
+  for (int i = K / 2; i < K; ++i)
+    add_sample(a, r.track_dist[i], r.nees[i], state(r.true_state, i), state(r.est_state, i));
 }
 
 constexpr double kHoverT = 120;
@@ -176,7 +192,7 @@ void full_state_hover(const char* what, int runs, double th, double r, double w,
       ++a.failed;
       continue;
     }
-    accumulate(a, loop.record(), loop.samples());
+    accumulate_flat(a, loop.record(), loop.samples());
   }
   a.print(what);
 }
@@ -195,8 +211,14 @@ void time300(const char* name, bool degree2_truth = false) {
   bench::report((std::string("optical_loop_300s_") + name + "_cpu").c_str(), c1 - c0, "s");
 }
 
-void descent() {
-  Case cs(600);
+void descent(double T, double max_force, double a) {
+  Case cs(T);
+  cs.c.control.max_force = max_force;
+  if (a > 0) {
+    const double K = a * max_force / (cs.c.body.mass * 750.0);
+    cs.c.gains.k12 = cs.c.gains.k22 = std::sqrt(0.99 * K);
+    cs.c.gains.kappa = 0.01 * K;
+  }
   const State<double> low = hover_state(cs.shape, cs.dir, 250, cs.c.spin_rate);
   auto& g = std::get<guidance::Hover<double>>(cs.c.guidance);
   g.point = low.r;
@@ -205,22 +227,23 @@ void descent() {
   sim::OpticalClosedLoop<GField, filter::Ekf> loop(cs.c, cs.o);
   loop.advance(loop.steps_total());
   const auto& r = loop.record();
-  std::printf("DESCENT termination=%s (1 km -> 250 m above the surface, 600 s, EKF)\n",
-              sim::to_string(loop.termination()));
-  for (int i = 1; i < loop.samples(); i += 300) {
+  std::printf(
+      "DESCENT termination=%s (1 km -> 250 m above the surface, %.0f s, EKF, %.2f N, gains k12 %.3g k22 "
+      "%.3g kappa %.3g)\n",
+      sim::to_string(loop.termination()), T, max_force, cs.c.gains.k12, cs.c.gains.k22, cs.c.gains.kappa);
+  for (int i = 1; i < loop.samples(); i += static_cast<int>(T / 20 / cs.c.filter_dt / 10) * 10) {
     const int j = i;  // an image and an altimeter epoch (every 10 steps from the first)
-    const Eigen::Map<const Vec3<double>> re(&r.r_err_N[3 * j]);
+    const filter::Vec15<double>& sg = r.sigma[j];
     std::printf(
         "DESCENT t=%5.0f s distance to the 250 m point %.1f m, landmarks seen %.0f used %.0f, altimeter "
         "%.2f m, position error %.3f m, sigma_r %.3f m\n",
-        r.t[j], r.track_dist[j], r.landmarks_seen[j], r.landmarks_used[j], r.altimeter_range[j], re.norm(),
-        std::sqrt((r.sigma[15 * j + 3] * r.sigma[15 * j + 3] + r.sigma[15 * j + 4] * r.sigma[15 * j + 4] +
-                   r.sigma[15 * j + 5] * r.sigma[15 * j + 5]) /
-                  3));
+        r.t[j], r.track_dist[j], r.landmarks_seen[j], r.landmarks_used[j], r.altimeter_range[j],
+        r.r_err_N[j].norm(), std::sqrt(sg.segment<3>(3).squaredNorm() / 3));
   }
-  Acc a;
-  accumulate(a, r, loop.samples());
-  a.print("descent, last 300 s (EKF)");
+  if (loop.termination() != sim::Termination::completed) return;
+  Acc acc;
+  accumulate(acc, r, loop.samples());
+  acc.print("descent, second half (EKF)");
 }
 
 void sunset(int runs) {
@@ -277,7 +300,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc > 1 && std::strcmp(argv[1], "--descent") == 0) {
-    descent();
+    descent(argc > 2 ? std::atof(argv[2]) : 600, argc > 3 ? std::atof(argv[3]) : 0.5,
+            argc > 4 ? std::atof(argv[4]) : 0.0);
     return 0;
   }
   if (argc > 1 && std::strcmp(argv[1], "--sunset") == 0) {

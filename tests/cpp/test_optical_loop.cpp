@@ -80,10 +80,8 @@ Stats second_half(const Rec& r, int K) {
   Stats s;
   int n = 0;
   for (int i = K / 2; i < K; ++i, ++n) {
-    for (int a = 0; a < 3; ++a) {
-      s.rms_r += r.r_err_N[3 * i + a] * r.r_err_N[3 * i + a] / 3;
-      s.rms_v += r.v_err_N[3 * i + a] * r.v_err_N[3 * i + a] / 3;
-    }
+    s.rms_r += r.r_err_N[i].squaredNorm() / 3;
+    s.rms_v += r.v_err_N[i].squaredNorm() / 3;
     s.track += r.track_dist[i] * r.track_dist[i];
     s.nees += r.nees[i];
   }

@@ -66,25 +66,25 @@ class OpticalClosedLoop {
   using Vec15 = filter::Vec15<double>;
   using Mat15 = filter::Mat15<double>;
   static constexpr int kMaxLandmarks = Max;
-  static constexpr int kStateWidth = 18;  ///< R (9, row-major), r, omega, v
 
-  /// Per-sample record, K = steps + 1 rows (row-major, widths in the comments); NaN where not sampled.
+  /// Per-sample record, one element per sample (K = steps + 1), named per quantity (as ClosedLoop's). err
+  /// is the error in the filter's own coordinates, lift(x_hat, x), which its P describes (sigma, nees);
+  /// r_err_N and v_err_N are the position and velocity errors in N, the frame common to all filters. NaN
+  /// where a sensor had no update or was not due.
   struct Record {
     std::vector<double> t;
-    std::vector<double> true_state, est_state;  ///< 18
-    std::vector<double> true_bias, est_bias;    ///< 3 [rad/s, in S]
-    std::vector<double> err;    ///< 15: the filter's error coordinates lift(x_hat, x) (its P describes them)
-    std::vector<double> sigma;  ///< 15: sqrt(diag P)
-    std::vector<double> nees;   ///< 1 (15 dof)
-    std::vector<double> r_err_N, v_err_N;  ///< 3: r - r_hat, R v - R_hat v_hat (N, common to all filters)
-    std::vector<double> nis_gyro, nis_tracker, nis_camera, nis_altimeter;  ///< 1 (NaN: no update)
-    std::vector<double> dof_camera;                                        ///< 1: 2 x landmarks used
-    std::vector<double> landmarks_seen;   ///< 1: visible in the image (NaN: no image this epoch)
-    std::vector<double> landmarks_used;   ///< 1: in the update, after the per-landmark gate
-    std::vector<double> altimeter_range;  ///< 1: measured range [m] (NaN: no return or not due)
-    std::vector<double> status;           ///< 1: first status other than ok/repaired/gated
-    std::vector<double> u;                ///< 6: commanded wrench [M; F] in S
-    std::vector<double> track_dist;       ///< 1: |r - r_ref| of the truth (hover) or distance to the orbit
+    std::vector<BState> truth, estimate;  ///< with the true and the estimated gyro bias
+    std::vector<Vec15> err, sigma;
+    std::vector<double> nees;                    ///< 15 dof
+    std::vector<Vec3<double>> r_err_N, v_err_N;  ///< r - r_hat, R v - R_hat v_hat
+    std::vector<double> nis_gyro, nis_tracker, nis_camera, nis_altimeter;
+    std::vector<double> dof_camera;       ///< 2 x landmarks used
+    std::vector<double> landmarks_seen;   ///< visible in the image (NaN: no image this epoch)
+    std::vector<double> landmarks_used;   ///< in the update, after the per-landmark gate
+    std::vector<double> altimeter_range;  ///< measured range [m] (NaN: no return, or not due)
+    std::vector<Status> status;           ///< first status other than ok/repaired/gated
+    std::vector<Vec6<double>> u;          ///< commanded wrench [M; F] in S
+    std::vector<double> track_dist;       ///< |r - r_ref| of the truth (hover) or distance to the orbit
   };
 
   OpticalClosedLoop(const Config& cfg, const OpticalConfig& opt)
@@ -104,23 +104,20 @@ class OpticalClosedLoop {
       termination_ = Termination::bad_config;
       steps_total_ = 0;
     }
-    const int K = steps_total_ + 1;
-    auto alloc = [K](std::vector<double>& v, int w) { v.assign(static_cast<size_t>(K) * w, std::nan("")); };
-    alloc(rec_.t, 1);
-    alloc(rec_.true_state, kStateWidth);
-    alloc(rec_.est_state, kStateWidth);
-    alloc(rec_.true_bias, 3);
-    alloc(rec_.est_bias, 3);
-    alloc(rec_.err, 15);
-    alloc(rec_.sigma, 15);
-    alloc(rec_.nees, 1);
-    alloc(rec_.r_err_N, 3);
-    alloc(rec_.v_err_N, 3);
-    for (auto* v :
-         {&rec_.nis_gyro, &rec_.nis_tracker, &rec_.nis_camera, &rec_.nis_altimeter, &rec_.dof_camera,
-          &rec_.landmarks_seen, &rec_.landmarks_used, &rec_.altimeter_range, &rec_.status, &rec_.track_dist})
-      alloc(*v, 1);
-    alloc(rec_.u, 6);
+    const size_t K = static_cast<size_t>(steps_total_) + 1;
+    const double nan = std::nan("");
+    rec_.truth.assign(K, BState{});
+    rec_.estimate.assign(K, BState{});
+    rec_.err.assign(K, Vec15::Constant(nan));
+    rec_.sigma.assign(K, Vec15::Constant(nan));
+    rec_.r_err_N.assign(K, Vec3<double>::Constant(nan));
+    rec_.v_err_N.assign(K, Vec3<double>::Constant(nan));
+    rec_.status.assign(K, Status::ok);
+    rec_.u.assign(K, Vec6<double>::Constant(nan));
+    for (auto* v : {&rec_.t, &rec_.nees, &rec_.nis_gyro, &rec_.nis_tracker, &rec_.nis_camera,
+                    &rec_.nis_altimeter, &rec_.dof_camera, &rec_.landmarks_seen, &rec_.landmarks_used,
+                    &rec_.altimeter_range, &rec_.track_dist})
+      v->assign(K, nan);
     // The true state and bias; the initial estimate drawn from N(truth, P0) through the filter's retraction.
     const Vec15 s0 = p0_sigma(cfg, opt);
     x_ = BState(cfg.x0, Vec3<double>(opt.suite.gyro.initial_bias_sigma * rng_.normal_vector<3>()));
@@ -220,15 +217,13 @@ class OpticalClosedLoop {
     const Vec15 err = f_.model().lift(xh, x_);
     const Eigen::LLT<Mat15> llt(P);
     rec_.t[i] = t;
-    put_state(rec_.true_state, i, x_);
-    put_state(rec_.est_state, i, xh);
-    put(rec_.true_bias, i, x_.b);
-    put(rec_.est_bias, i, xh.b);
-    put(rec_.err, i, err);
-    put(rec_.sigma, i, Vec15(P.diagonal().cwiseMax(0.0).cwiseSqrt()));
+    rec_.truth[i] = x_;
+    rec_.estimate[i] = xh;
+    rec_.err[i] = err;
+    rec_.sigma[i] = P.diagonal().cwiseMax(0.0).cwiseSqrt();
     rec_.nees[i] = llt.info() == Eigen::Success ? err.dot(llt.solve(err)) : std::nan("");
-    put(rec_.r_err_N, i, Vec3<double>(x_.r - xh.r));
-    put(rec_.v_err_N, i, Vec3<double>(x_.R * x_.v - xh.R * xh.v));
+    rec_.r_err_N[i] = x_.r - xh.r;
+    rec_.v_err_N[i] = x_.R * x_.v - xh.R * xh.v;
     auto nis = [](const SensorUpdate<double>& s) { return s.updated ? double(s.nis) : std::nan(""); };
     rec_.nis_gyro[i] = nis(e.gyro);
     rec_.nis_tracker[i] = nis(e.tracker);
@@ -240,8 +235,8 @@ class OpticalClosedLoop {
       rec_.landmarks_used[i] = e.landmarks_used;
     }
     if (e.altimeter.due) rec_.altimeter_range[i] = e.altimeter_range;
-    rec_.status[i] = static_cast<double>(st);
-    put(rec_.u, i, u_);
+    rec_.status[i] = st;
+    rec_.u[i] = u_;
     const auto* orbit = std::get_if<guidance::Orbit<double>>(&cfg_.guidance);
     rec_.track_dist[i] = orbit ? orbit->distance(x_.r) : (x_.r - ref.r).norm();
     ++recorded_;
@@ -263,21 +258,6 @@ class OpticalClosedLoop {
     }
     x_.b = sensors::gyro_bias_step<double>(opt_.suite.gyro, x_.b, rng_.normal_vector<3>(), cfg_.filter_dt);
     return x_.all_finite();
-  }
-
-  template <int W>
-  static void put(std::vector<double>& v, size_t i, const Eigen::Matrix<double, W, 1>& x) noexcept {
-    for (int k = 0; k < W; ++k) v[i * W + k] = x(k);
-  }
-  static void put_state(std::vector<double>& v, size_t i, const State<double>& x) noexcept {
-    double* p = &v[i * kStateWidth];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) p[3 * a + b] = x.R(a, b);
-    for (int a = 0; a < 3; ++a) {
-      p[9 + a] = x.r(a);
-      p[12 + a] = x.omega(a);
-      p[15 + a] = x.v(a);
-    }
   }
 
   Config cfg_;
