@@ -114,7 +114,9 @@ TYPED_TEST_SUITE(OpticalLoop, Filters);
 
 TYPED_TEST(OpticalLoop, HoversOnTheEstimateOverThePolyhedronWithSrp) {
   using Loop = sim::OpticalClosedLoop<GField, TypeParam::template type, kMaxLandmarks>;
-  const double T = tse3gnc_test::scaled_duration("optical closed loop", 120, 30);
+  // Not scaled below 120 s: the second half must be past the transient of the 10 m initial estimate (at
+  // 30 s the hover on the estimate is still 9 cm off, 3 times its navigation error).
+  const double T = tse3gnc_test::scaled_duration("optical closed loop", 120, 120);
   LoopCase est(T), tru(T);
   tru.c.nav = sim::Nav::truth;
   ASSERT_EQ(sim::first_invalid(est.o), nullptr);
