@@ -25,6 +25,8 @@
 #include <cstring>
 #include <ctime>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "bench.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
@@ -142,18 +144,29 @@ void accumulate(Acc& a, const Rec& r, int K) {  // OpticalClosedLoop's record
   for (int i = K / 2; i < K; ++i) add_sample(a, r.track_dist[i], r.nees[i], r.truth[i], r.estimate[i]);
 }
 
-/// ClosedLoop's record (18-wide rows: R row-major, r, omega, v).
+/// ClosedLoop's record before issue 13's named arrays (18-wide rows: R row-major, r, omega, v); with them
+/// (a `truth` member) it is accumulate's.
+template <class Rec, class = void>
+struct has_truth : std::false_type {};
+template <class Rec>
+struct has_truth<Rec, std::void_t<decltype(std::declval<const Rec&>().truth)>> : std::true_type {};
+
 template <class Rec>
 void accumulate_flat(Acc& a, const Rec& r, int K) {
-  auto state = [](const std::vector<double>& v, int i) {
-    State<double> x;
-    x.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&v[18 * i]);
-    x.r = Eigen::Map<const Vec3<double>>(&v[18 * i + 9]);
-    x.v = Eigen::Map<const Vec3<double>>(&v[18 * i + 15]);
-    return x;
-  };
-  for (int i = K / 2; i < K; ++i)
-    add_sample(a, r.track_dist[i], r.nees[i], state(r.true_state, i), state(r.est_state, i));
+  if constexpr (has_truth<Rec>::value) {
+    accumulate(a, r, K);
+    return;
+  } else {
+    auto state = [](const std::vector<double>& v, int i) {
+      State<double> x;
+      x.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&v[18 * i]);
+      x.r = Eigen::Map<const Vec3<double>>(&v[18 * i + 9]);
+      x.v = Eigen::Map<const Vec3<double>>(&v[18 * i + 15]);
+      return x;
+    };
+    for (int i = K / 2; i < K; ++i)
+      add_sample(a, r.track_dist[i], r.nees[i], state(r.true_state, i), state(r.est_state, i));
+  }
 }
 
 constexpr double kHoverT = 120;
