@@ -268,7 +268,7 @@ TYPED_TEST_SUITE(OpticalFilter, Filters);
 TYPED_TEST(OpticalFilter, HoverMonteCarloIsConsistentAndTheBiasConverges) {
   Hover h;
   h.c.runs = static_cast<int>(scaled("optical MC runs", 100, 10));
-  h.c.duration = scaled_duration("optical MC duration", 120, 20);
+  h.c.duration = scaled_duration("optical MC duration", 120, 40);
   const BModel m(bennu_model());
   const auto r = sim::optical_monte_carlo<kMaxLandmarks, TypeParam>(h.c, m, h.suite, MakeFilter<TypeParam>{});
   print(filter_name<TypeParam>(), r, h.c.runs);
