@@ -7,24 +7,28 @@ JOBS ?= 2
 CPP_BUILD := build/cpp
 BENCH_BUILD := build/bench-cpp
 SAN_BUILD := build/san
-APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev
+# --no-install-recommends: clang-14 recommends llvm-14-dev (LLVM's headers and libraries, not needed);
+# llvm-14 is named instead for llvm-symbolizer (symbolized sanitizer reports). python3-venv for `make venv`.
+APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev llvm-14 \
+            python3-venv
 
-.PHONY: demo test bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
+.PHONY: demo test test-full bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
-	   || ! command -v clang-format >/dev/null || ! command -v clang++-14 >/dev/null; then \
+	   || ! command -v clang-format >/dev/null || ! command -v clang++-14 >/dev/null \
+	   || ! $(PY) -c 'import ensurepip' 2>/dev/null; then \
 	  echo "== installing $(APT_PKGS)"; \
-	  export DEBIAN_FRONTEND=noninteractive; apt-get update -qq && apt-get install -y -qq $(APT_PKGS); \
+	  export DEBIAN_FRONTEND=noninteractive; apt-get update -qq \
+	    && apt-get install -y -qq --no-install-recommends $(APT_PKGS); \
 	fi
 
 $(VENV)/.stamp: pyproject.toml
 	@echo "== python environment in $(VENV)"
 	@$(PY) -m venv $(VENV) || { apt-get update -qq && apt-get install -y -qq python3-venv && $(PY) -m venv $(VENV); }
 	$(VPY) -m pip install -q --upgrade pip
-	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20"
-	$(VPY) -m pip install -q numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" \
-	    pytest hypothesis scipy mpmath ruff mypy
+	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20" \
+	    numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" pytest hypothesis scipy mpmath ruff mypy
 	@touch $@
 
 venv: $(VENV)/.stamp
@@ -33,7 +37,7 @@ venv: $(VENV)/.stamp
 # so a rebuild is incremental).
 py: sysdeps venv
 	@echo "== building and installing the Python package"
-	$(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON .
+	$(call timed,module build) $(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON .
 
 cpp: sysdeps venv
 	cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF >/dev/null
@@ -53,33 +57,53 @@ cpp-test: cpp
 # them at full scale. SAN_TESTS (a regex on the test file names, e.g. '^test_(so3|se3)$$') builds a subset.
 # SAN_CXX: clang builds this suite with about 2/3 of the CPU time GCC takes (docs/benchmarks.md, "Test-suite
 # cost"); `make sanitize SAN_CXX=g++` runs it with GCC's sanitizers (also clean).
+# SAN_GROUPS: the test files are compiled as that many translation units (test_group1..N, each file in its
+# own namespace: cmake/TestGroups.cmake), which shares the instantiation and instrumentation of the common
+# code; SAN_GROUPS=0 builds one executable per file. SAN_NICE lowers the build's priority, so that in
+# `make test` the module build and pytest (the longer chain) get the CPU first.
 SAN_TESTS ?=
 SAN_SCALE ?= 0.05
 SAN_CXX ?= clang++-14
+SAN_GROUPS ?= 3
+SAN_NICE ?= 0
 san: sysdeps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
 	      -DCMAKE_CXX_FLAGS_DEBUG="-g1" -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
-	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' >/dev/null
-	cmake --build $(SAN_BUILD) -j $(JOBS)
+	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' -DTSE3GNC_TEST_GROUPS=$(SAN_GROUPS) >/dev/null
+	$(call timed,sanitized build) nice -n $(SAN_NICE) cmake --build $(SAN_BUILD) -j $(JOBS)
 
 sanitize: san
-	cd $(SAN_BUILD) && TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
-	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	$(call timed,sanitized ctest) TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
 
+# TIMED=1 (scripts/time_make_test.sh): each part of `make test` prints its wall and CPU time when it ends.
+timed = $(if $(TIMED),TIMEFORMAT="== time of $(1): %R s wall | %U s user | %S s sys"; time ,)
+
+# PYTEST_ARGS: `make test` deselects the `slow` tests, the full-scale variants of the few longest cases (each
+# has a small-scale twin that runs; pyproject.toml, [tool.pytest.ini_options]); `make test-full` runs all.
+PYTEST_ARGS ?= -m "not slow"
 py-test: py
-	$(VENV)/bin/pytest -q tests/python
+	$(call timed,pytest) $(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python
 
 pytest-only:
-	$(VENV)/bin/pytest -q tests/python
+	$(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python
 
 # CI (.ci/run). The C++ suite here is the sanitized one (`make sanitize`: one C++ build instead of two); the
 # optimised code runs in pytest through the module, and the optimised C++ suite at full scale is
-# `make cpp-test`. The module is built first; then pytest (one process) runs next to the sanitized build and
-# its ctest (two jobs each), so both cores stay busy; each part's output is printed when it ends, and either
-# failing fails make test.
-test: py
-	$(MAKE) --no-print-directory -j 2 --output-sync=target sanitize pytest-only
+# `make cpp-test` (in `make test-full`). After sysdeps and the venv, two chains run side by side: the module
+# build then pytest, and the sanitized build (niced, so the first chain, the longer one, gets the CPU
+# first) then its ctest. Each part's output is printed when it ends; either failing fails make test.
+# Its cost, part by part: docs/benchmarks.md, "Test-suite cost"; scripts/time_make_test.sh measures it.
+test: sysdeps venv
+	$(MAKE) --no-print-directory -j 2 --output-sync=target SAN_NICE=5 sanitize py-test
 	@echo "== make test: C++ suite (ASan + UBSan) and Python suite passed"
+
+# Everything at full scale: the sanitized C++ suite, the optimised C++ suite (`make cpp-test`, Release,
+# TSE3GNC_TEST_SCALE unset) and the whole pytest suite, `slow` tests included.
+test-full: sysdeps venv
+	$(MAKE) --no-print-directory -j 2 --output-sync=target SAN_NICE=5 PYTEST_ARGS= sanitize py-test
+	$(MAKE) --no-print-directory cpp-test
+	@echo "== make test-full: sanitized and optimised C++ suites and the full Python suite passed"
 
 demo: py
 	$(VENV)/bin/tse3gnc demo --out results

@@ -10,8 +10,11 @@
 #include <pybind11/pybind11.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -114,22 +117,39 @@ std::string index_of(const Input& in, std::size_t in_trail, ssize_t flat) {
   return " at index " + shape_of(lead, idx.data());
 }
 
-/// x * 0 is 0 for finite x and NaN for Inf or NaN: one branch-free pass instead of N isfinite tests.
-template <std::size_t N>
-inline bool all_finite(const double* p) {
-  double acc = 0.0;
-  for (std::size_t i = 0; i < N; ++i) acc += p[i] * 0.0;
-  return acc == 0.0;
+/// Index of the first Inf or NaN among p[0, m), or m. An integer test of the exponent bits (all ones for Inf
+/// and NaN), OR-reduced over blocks of 256 values: integer OR is associative, so the compiler vectorises it
+/// (a floating-point sum would be one long dependency chain); the first bad block is then searched.
+inline ssize_t first_non_finite(const double* p, ssize_t m) {
+  constexpr std::uint64_t kExp = 0x7ff0000000000000ULL;
+  constexpr ssize_t kBlock = 256;
+  for (ssize_t b = 0; b < m; b += kBlock) {
+    const ssize_t e = std::min(m, b + kBlock);
+    std::uint64_t bad = 0;
+    for (ssize_t i = b; i < e; ++i) {
+      std::uint64_t u;
+      std::memcpy(&u, p + i, sizeof u);
+      bad |= static_cast<std::uint64_t>((u & kExp) == kExp);
+    }
+    if (bad != 0)
+      for (ssize_t i = b; i < e; ++i)
+        if (!std::isfinite(p[i])) return i;
+  }
+  return m;
 }
 
 /// Map kernel(const double* in, double* out) -> bool over the batch. The kernel returns false if the
-/// element is invalid (e.g. not a rotation); `invalid` then completes the ValueError message.
+/// element is invalid (e.g. not a rotation); `invalid` then completes the ValueError message. Three passes,
+/// so that the kernel loop carries no per-element finiteness tests: the inputs are checked for Inf/NaN, the
+/// kernel maps the elements before the first non-finite one (stopping at the first invalid one), and the
+/// outputs computed are checked for overflow. The error reported is that of the first failing element, as
+/// in one element-by-element pass (for one element: non-finite input, then invalid, then overflow).
 template <ssize_t... In, ssize_t... Out, class Kernel>
 py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssize_t, In...>,
                      std::integer_sequence<ssize_t, Out...>, const char* invalid, Kernel kernel) {
   constexpr std::array<ssize_t, sizeof...(In)> tin{In...};
   constexpr std::array<ssize_t, sizeof...(Out)> tout{Out...};
-  constexpr std::size_t isz = (In * ...), osz = (Out * ...);
+  constexpr ssize_t isz = (In * ...), osz = (Out * ...);
   const Input in = get_input(obj, name, tin);
   py::object out = new_output(in, tin.size(), tout);
   double* po = reinterpret_cast<double*>(py::detail::array_proxy(out.ptr())->data);
@@ -138,22 +158,19 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
   ssize_t bad = -1;
   bool non_finite = false, overflow = false;
   auto run = [&]() noexcept {
-    for (ssize_t i = 0; i < n; ++i) {
-      const double* a = pi + i * static_cast<ssize_t>(isz);
-      if (!all_finite<isz>(a)) {
-        bad = i;
-        non_finite = true;
-        return;
-      }
-      if (!kernel(a, po + i * static_cast<ssize_t>(osz))) {
-        bad = i;
-        return;
-      }
-      if (!all_finite<osz>(po + i * static_cast<ssize_t>(osz))) {  // finite input, overflowed result
-        bad = i;
-        overflow = true;
-        return;
-      }
+    const ssize_t nf = first_non_finite(pi, n * isz) / isz;  // elements [0, nf) have finite inputs
+    ssize_t k = 0;
+    for (; k < nf; ++k)
+      if (!kernel(pi + k * isz, po + k * osz)) break;
+    const ssize_t ov = first_non_finite(po, k * osz) / osz;  // finite input, overflowed result
+    if (ov < k) {
+      bad = ov;
+      overflow = true;
+    } else if (k < nf) {
+      bad = k;
+    } else if (nf < n) {
+      bad = nf;
+      non_finite = true;
     }
   };
   if (n >= kReleaseGil) {
@@ -179,17 +196,33 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
 template <ssize_t... D>
 using Dims = std::integer_sequence<ssize_t, D...>;
 
-inline bool is_rotation(const Mat3<double>& R) {
-  return (R.transpose() * R - Mat3<double>::Identity()).cwiseAbs().maxCoeff() <= kRotTol &&
-         std::abs(R.determinant() - 1.0) <= kRotTol;
+/// 1 if |x| <= kRotTol, else 0 (also for NaN): an int, so that checks combine with & and no branch.
+inline int within_tol(double x) {
+  return std::abs(x) <= kRotTol;
+}
+
+/// R^T R = I and det R = 1, each within kRotTol, for the row-major 3x3 block at a with row stride Ld: the
+/// six distinct entries of the symmetric R^T R and the determinant, combined without branches (a NaN fails
+/// every comparison). Copies R into `R` (column-major) on the way, for the kernel.
+template <int Ld>
+inline bool is_rotation(const double* a, Mat3<double>& R) {
+  const double r00 = a[0], r01 = a[1], r02 = a[2];
+  const double r10 = a[Ld], r11 = a[Ld + 1], r12 = a[Ld + 2];
+  const double r20 = a[2 * Ld], r21 = a[2 * Ld + 1], r22 = a[2 * Ld + 2];
+  R << r00, r01, r02, r10, r11, r12, r20, r21, r22;
+  const double g00 = r00 * r00 + r10 * r10 + r20 * r20 - 1, g11 = r01 * r01 + r11 * r11 + r21 * r21 - 1;
+  const double g22 = r02 * r02 + r12 * r12 + r22 * r22 - 1, g01 = r00 * r01 + r10 * r11 + r20 * r21;
+  const double g02 = r00 * r02 + r10 * r12 + r20 * r22, g12 = r01 * r02 + r11 * r12 + r21 * r22;
+  const double det =
+      r00 * (r11 * r22 - r21 * r12) - r10 * (r01 * r22 - r21 * r02) + r20 * (r01 * r12 - r11 * r02);
+  return within_tol(g00) & within_tol(g11) & within_tol(g22) & within_tol(g01) & within_tol(g02) &
+         within_tol(g12) & within_tol(det - 1);
 }
 
 inline bool is_pose(const double* a, se3::Pose<double>& g) {
-  const Eigen::Map<const RowMat<4, 4>> T(a);
-  g.R = T.topLeftCorner<3, 3>();
-  g.t = T.topRightCorner<3, 1>();
-  return std::abs(T(3, 0)) <= kRotTol && std::abs(T(3, 1)) <= kRotTol && std::abs(T(3, 2)) <= kRotTol &&
-         std::abs(T(3, 3) - 1.0) <= kRotTol && is_rotation(g.R);
+  g.t << a[3], a[7], a[11];
+  return int(is_rotation<4>(a, g.R)) & within_tol(a[12]) & within_tol(a[13]) & within_tol(a[14]) &
+         within_tol(a[15] - 1.0);
 }
 
 inline bool is_skew(const Eigen::Map<const RowMat<3, 3>>& W) {
@@ -315,8 +348,8 @@ void bind_lie(py::module_ m) {
       "so3_log",
       [](py::handle R) {
         return map_batch(R, "R", Dims<3, 3>{}, Dims<3>{}, kRotationForm, [](const double* a, double* o) {
-          const Mat3<double> M = Eigen::Map<const RowMat<3, 3>>(a);
-          if (!is_rotation(M)) return false;
+          Mat3<double> M;
+          if (!is_rotation<3>(a, M)) return false;
           Eigen::Map<V3>{o} = so3::log<double>(M);
           return true;
         });

@@ -1,4 +1,5 @@
-// Lie-group benchmarks: ns per call of SE(3) exp/log, SO(3) exp/log and the SE(3) left Jacobian.
+// Lie-group benchmarks: ns per call of every function that tse3gnc.lie binds (the C++ per-element cost that
+// cpp/bench/bench_python_lie.py compares the batched Python calls with).
 // Inputs cycle through a pre-generated array (rotation angles spread over [0, pi), so every branch of the
 // small-angle switches is visited in proportion) so the compiler cannot hoist the computation out of the
 // loop.
@@ -39,8 +40,15 @@ int main() {
     g[i] = se3::exp<double>(xi[i]);
     R[i] = g[i].R;
   }
+  std::vector<Mat3<double>> W(kN);
+  std::vector<Mat4<double>> X(kN);
+  for (std::size_t k = 0; k < kN; ++k) {
+    W[k] = so3::hat<double>(xi[k].head<3>());
+    X[k] = se3::hat<double>(xi[k]);
+  }
   std::size_t i = 0;
   const long iters = 1000000;
+  const auto th = [&] { return Vec3<double>(xi[i++ & (kN - 1)].head<3>()); };
 
   bench::report("se3_exp", best_ns([&] { bench::keep(se3::exp<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
   bench::report("se3_log", best_ns([&] { bench::keep(se3::log<double>(g[i++ & (kN - 1)])); }, iters), "ns");
@@ -55,6 +63,26 @@ int main() {
                 best_ns([&] { bench::keep(se3::left_jacobian_inv<double>(xi[i++ & (kN - 1)])); }, iters),
                 "ns");
   bench::report("se3_adjoint", best_ns([&] { bench::keep(se3::adjoint<double>(g[i++ & (kN - 1)])); }, iters),
+                "ns");
+  bench::report("hat", best_ns([&] { bench::keep(so3::hat<double>(th())); }, iters), "ns");
+  bench::report("vee", best_ns([&] { bench::keep(so3::vee<double>(W[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_hat", best_ns([&] { bench::keep(se3::hat<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_vee", best_ns([&] { bench::keep(se3::vee<double>(X[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_ad", best_ns([&] { bench::keep(se3::ad<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_coad", best_ns([&] { bench::keep(se3::coad<double>(xi[i++ & (kN - 1)])); }, iters),
+                "ns");
+  bench::report("so3_left_jacobian", best_ns([&] { bench::keep(so3::left_jacobian<double>(th())); }, iters),
+                "ns");
+  bench::report("so3_right_jacobian", best_ns([&] { bench::keep(so3::right_jacobian<double>(th())); }, iters),
+                "ns");
+  bench::report("so3_left_jacobian_inv",
+                best_ns([&] { bench::keep(so3::left_jacobian_inv<double>(th())); }, iters), "ns");
+  bench::report("so3_right_jacobian_inv",
+                best_ns([&] { bench::keep(so3::right_jacobian_inv<double>(th())); }, iters), "ns");
+  bench::report("se3_right_jacobian",
+                best_ns([&] { bench::keep(se3::right_jacobian<double>(xi[i++ & (kN - 1)])); }, iters), "ns");
+  bench::report("se3_right_jacobian_inv",
+                best_ns([&] { bench::keep(se3::right_jacobian_inv<double>(xi[i++ & (kN - 1)])); }, iters),
                 "ns");
   // A loop with nothing but the indexing and the keep, to show the harness overhead.
   bench::report("loop_overhead", best_ns([&] { bench::keep(xi[i++ & (kN - 1)]); }, iters), "ns");

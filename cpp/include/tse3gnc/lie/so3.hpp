@@ -56,21 +56,26 @@ namespace detail {
 /// A positive multiple c q of the unit quaternion q = (w, x, y, z) of R, with w of either sign, by
 /// Shepperd's method without branches: 4 q q^T is assembled from R, and its column k with the largest
 /// diagonal entry d_k = 4 q_k^2 (>= 1, since the four sum to 4) is c q with c = 4 q_k > 0. Choosing the
-/// largest keeps full precision near 0 and near pi; the selection is a data-dependent index, not a branch,
-/// so random rotations cost no mispredictions. Also returns d_k, so q = col / (2 sqrt(d_k)).
+/// largest keeps full precision near 0 and near pi; the selection is made by conditional moves, not
+/// branches, so random rotations cost no mispredictions. Also returns d_k, so q = col / (2 sqrt(d_k)).
 template <class S>
 inline Eigen::Matrix<S, 4, 1> scaled_quaternion(const Mat3<S>& R, S& dk) noexcept {
   const S r00 = R(0, 0), r11 = R(1, 1), r22 = R(2, 2);
   const S d[4] = {1 + r00 + r11 + r22, 1 + r00 - r11 - r22, 1 - r00 + r11 - r22, 1 - r00 - r11 + r22};
   const S s0 = R(2, 1) - R(1, 2), s1 = R(0, 2) - R(2, 0), s2 = R(1, 0) - R(0, 1);
   const S p0 = R(0, 1) + R(1, 0), p1 = R(0, 2) + R(2, 0), p2 = R(1, 2) + R(2, 1);
-  const S col[4][4] = {{d[0], s0, s1, s2}, {s0, d[1], p0, p1}, {s1, p0, d[2], p2}, {s2, p1, p2, d[3]}};
-  int k = 0;
-  k = d[1] > d[k] ? 1 : k;
-  k = d[2] > d[k] ? 2 : k;
-  k = d[3] > d[k] ? 3 : k;
-  dk = d[k];
-  return Eigen::Matrix<S, 4, 1>(col[k][0], col[k][1], col[k][2], col[k][3]);
+  // Columns of 4 q q^T: {d0, s0, s1, s2}, {s0, d1, p0, p1}, {s1, p0, d2, p2}, {s2, p1, p2, d3}. The running
+  // selection of the one with the largest diagonal entry (the first on ties) as conditional moves: indexing
+  // a stack array by k costs 2x as much under -march=native (docs/benchmarks.md, "Lie batched").
+  S c0 = d[0], c1 = s0, c2 = s1, c3 = s2;
+  dk = d[0];
+  const bool b1 = d[1] > dk;
+  c0 = b1 ? s0 : c0, c1 = b1 ? d[1] : c1, c2 = b1 ? p0 : c2, c3 = b1 ? p1 : c3, dk = b1 ? d[1] : dk;
+  const bool b2 = d[2] > dk;
+  c0 = b2 ? s1 : c0, c1 = b2 ? p0 : c1, c2 = b2 ? d[2] : c2, c3 = b2 ? p2 : c3, dk = b2 ? d[2] : dk;
+  const bool b3 = d[3] > dk;
+  c0 = b3 ? s2 : c0, c1 = b3 ? p1 : c1, c2 = b3 ? p2 : c2, c3 = b3 ? d[3] : c3, dk = b3 ? d[3] : dk;
+  return Eigen::Matrix<S, 4, 1>(c0, c1, c2, c3);
 }
 
 /// The rotation vector of R as s v, with v the vector part of the scaled quaternion (w >= 0, so the angle
