@@ -12,7 +12,7 @@ SAN_BUILD := build/san
 APT_PKGS := libeigen3-dev libgtest-dev libbenchmark-dev clang-format clang-14 libclang-rt-14-dev llvm-14 \
             python3-venv
 
-.PHONY: demo test test-full bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
+.PHONY: demo test test-full py-test-full bench bench-cpp lint sysdeps venv cpp cpp-test san sanitize py py-test pytest-only clean
 
 sysdeps:
 	@if [ ! -f /usr/include/eigen3/Eigen/Core ] || [ ! -f /usr/include/gtest/gtest.h ] \
@@ -59,12 +59,13 @@ cpp-test: cpp
 # cost"); `make sanitize SAN_CXX=g++` runs it with GCC's sanitizers (also clean).
 # SAN_GROUPS: the test files are compiled as that many translation units (test_group1..N, each file in its
 # own namespace: cmake/TestGroups.cmake), which shares the instantiation and instrumentation of the common
-# code; SAN_GROUPS=0 builds one executable per file. SAN_NICE lowers the build's priority, so that in
+# code; SAN_GROUPS=0 (the default until a grouped build has passed once: docs/benchmarks.md, "Test-suite
+# cost, 2026-12-17") builds one executable per file. SAN_NICE lowers the build's priority, so that in
 # `make test` the module build and pytest (the longer chain) get the CPU first.
 SAN_TESTS ?=
 SAN_SCALE ?= 0.05
 SAN_CXX ?= clang++-14
-SAN_GROUPS ?= 3
+SAN_GROUPS ?= 0
 SAN_NICE ?= 0
 san: sysdeps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
@@ -79,14 +80,20 @@ sanitize: san
 # TIMED=1 (scripts/time_make_test.sh): each part of `make test` prints its wall and CPU time when it ends.
 timed = $(if $(TIMED),TIMEFORMAT="== time of $(1): %R s wall | %U s user | %S s sys"; time ,)
 
-# PYTEST_ARGS: `make test` deselects the `slow` tests, the full-scale variants of the few longest cases (each
-# has a small-scale twin that runs; pyproject.toml, [tool.pytest.ini_options]); `make test-full` runs all.
-PYTEST_ARGS ?= -m "not slow"
+# HYP_SCALE: `make test` runs the hypothesis robustness suite (tests/python/test_robustness_hypothesis.py,
+# the longest part of pytest) with 0.2 of its inputs (TSE3GNC_HYPOTHESIS_SCALE: 2e4 instead of 1e5);
+# `make test-full` runs it at full scale, on its own so that its input count is asserted.
+HYP_SCALE ?= 0.2
+PYTEST_ARGS ?=
 py-test: py
-	$(call timed,pytest) $(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python
+	$(call timed,pytest) TSE3GNC_HYPOTHESIS_SCALE=$(HYP_SCALE) $(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python
 
 pytest-only:
-	$(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python
+	TSE3GNC_HYPOTHESIS_SCALE=$(HYP_SCALE) $(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python
+
+py-test-full: py
+	$(VENV)/bin/pytest -q $(PYTEST_ARGS) --ignore=tests/python/test_robustness_hypothesis.py tests/python
+	TSE3GNC_HYPOTHESIS_SCALE=1 $(VENV)/bin/pytest -q tests/python/test_robustness_hypothesis.py
 
 # CI (.ci/run). The C++ suite here is the sanitized one (`make sanitize`: one C++ build instead of two); the
 # optimised code runs in pytest through the module, and the optimised C++ suite at full scale is
@@ -99,9 +106,9 @@ test: sysdeps venv
 	@echo "== make test: C++ suite (ASan + UBSan) and Python suite passed"
 
 # Everything at full scale: the sanitized C++ suite, the optimised C++ suite (`make cpp-test`, Release,
-# TSE3GNC_TEST_SCALE unset) and the whole pytest suite, `slow` tests included.
+# TSE3GNC_TEST_SCALE unset) and the whole pytest suite, the hypothesis suite at 1e5 inputs.
 test-full: sysdeps venv
-	$(MAKE) --no-print-directory -j 2 --output-sync=target SAN_NICE=5 PYTEST_ARGS= sanitize py-test
+	$(MAKE) --no-print-directory -j 2 --output-sync=target SAN_NICE=5 sanitize py-test-full
 	$(MAKE) --no-print-directory cpp-test
 	@echo "== make test-full: sanitized and optimised C++ suites and the full Python suite passed"
 

@@ -203,13 +203,12 @@ inline int within_tol(double x) {
 
 /// R^T R = I and det R = 1, each within kRotTol, for the row-major 3x3 block at a with row stride Ld: the
 /// six distinct entries of the symmetric R^T R and the determinant, combined without branches (a NaN fails
-/// every comparison). Copies R into `R` (column-major) on the way, for the kernel.
+/// every comparison).
 template <int Ld>
-inline bool is_rotation(const double* a, Mat3<double>& R) {
+inline bool is_rotation(const double* a) {
   const double r00 = a[0], r01 = a[1], r02 = a[2];
   const double r10 = a[Ld], r11 = a[Ld + 1], r12 = a[Ld + 2];
   const double r20 = a[2 * Ld], r21 = a[2 * Ld + 1], r22 = a[2 * Ld + 2];
-  R << r00, r01, r02, r10, r11, r12, r20, r21, r22;
   const double g00 = r00 * r00 + r10 * r10 + r20 * r20 - 1, g11 = r01 * r01 + r11 * r11 + r21 * r21 - 1;
   const double g22 = r02 * r02 + r12 * r12 + r22 * r22 - 1, g01 = r00 * r01 + r10 * r11 + r20 * r21;
   const double g02 = r00 * r02 + r10 * r12 + r20 * r22, g12 = r01 * r02 + r11 * r12 + r21 * r22;
@@ -219,10 +218,19 @@ inline bool is_rotation(const double* a, Mat3<double>& R) {
          within_tol(g12) & within_tol(det - 1);
 }
 
-inline bool is_pose(const double* a, se3::Pose<double>& g) {
-  g.t << a[3], a[7], a[11];
-  return int(is_rotation<4>(a, g.R)) & within_tol(a[12]) & within_tol(a[13]) & within_tol(a[14]) &
+inline bool is_pose(const double* a) {
+  return int(is_rotation<4>(a)) & within_tol(a[12]) & within_tol(a[13]) & within_tol(a[14]) &
          within_tol(a[15] - 1.0);
+}
+
+/// Views of the rotation and translation blocks of a row-major 4x4 array, read in place by the kernels.
+using RotView = Eigen::Map<const RowMat<3, 3>, 0, Eigen::OuterStride<4>>;
+using TransView = Eigen::Map<const Vec3<double>, 0, Eigen::InnerStride<4>>;
+inline se3::Pose<double> pose_of(const double* a) {
+  se3::Pose<double> g;
+  g.R = RotView(a, Eigen::OuterStride<4>());
+  g.t = TransView(a + 3, Eigen::InnerStride<4>());
+  return g;
 }
 
 inline bool is_skew(const Eigen::Map<const RowMat<3, 3>>& W) {
@@ -348,8 +356,8 @@ void bind_lie(py::module_ m) {
       "so3_log",
       [](py::handle R) {
         return map_batch(R, "R", Dims<3, 3>{}, Dims<3>{}, kRotationForm, [](const double* a, double* o) {
-          Mat3<double> M;
-          if (!is_rotation<3>(a, M)) return false;
+          if (!is_rotation<3>(a)) return false;
+          const Mat3<double> M = Eigen::Map<const RowMat<3, 3>>(a);
           Eigen::Map<V3>{o} = so3::log<double>(M);
           return true;
         });
@@ -380,9 +388,9 @@ void bind_lie(py::module_ m) {
       "se3_log",
       [](py::handle T) {
         return map_batch(T, "T", Dims<4, 4>{}, Dims<6>{}, kPoseForm, [](const double* a, double* o) {
-          se3::Pose<double> g;
-          if (!is_pose(a, g)) return false;
-          Eigen::Map<V6>{o} = se3::log<double>(g);
+          if (!is_pose(a)) return false;
+          Eigen::Map<V6>{o} = se3::log_rt<double>(RotView(a, Eigen::OuterStride<4>()),
+                                                  TransView(a + 3, Eigen::InnerStride<4>()));
           return true;
         });
       },
@@ -396,9 +404,8 @@ void bind_lie(py::module_ m) {
       "se3_adjoint",
       [](py::handle T) {
         return map_batch(T, "T", Dims<4, 4>{}, Dims<6, 6>{}, kPoseForm, [](const double* a, double* o) {
-          se3::Pose<double> g;
-          if (!is_pose(a, g)) return false;
-          put<6, 6>(o, se3::adjoint<double>(g));
+          if (!is_pose(a)) return false;
+          put<6, 6>(o, se3::adjoint<double>(pose_of(a)));
           return true;
         });
       },

@@ -77,18 +77,27 @@ inline Pose<S> exp(const Vec6<S>& xi) noexcept {
   return g;
 }
 
-/// log(g) = [Theta; J_l(Theta)^-1 t], Theta = log(R) with angle in [0, pi].
+/// log(g) = [Theta; J_l(Theta)^-1 t], Theta = log(R) with angle in [0, pi], for g = (R, t) given as any
+/// Eigen 3x3 and 3x1 expressions of scalar S, read in place (the Python bindings pass views of a row-major
+/// 4x4 array: copying them into a Pose first doubled the cost under -march=native).
 /// With Theta = s v (see so3::detail::log_parts): J_l^-1 t = t - (s/2) v x t + e v x (v x t).
-template <class S>
-inline Vec6<S> log(const Pose<S>& g) noexcept {
+template <class S, class MR, class VT>
+inline Vec6<S> log_rt(const MR& R, const VT& t_in) noexcept {
   Vec3<S> v;
   S s, e;
-  so3::detail::log_parts<S, true>(g.R, v, s, e);
-  const Vec3<S> vt = v.cross(g.t);
+  so3::detail::log_parts<S, true>(R, v, s, e);
+  const Vec3<S> t = t_in;
+  const Vec3<S> vt = v.cross(t);
   Vec6<S> xi;
   xi.template head<3>() = s * v;
-  xi.template tail<3>() = g.t - (s / 2) * vt + e * v.cross(vt);
+  xi.template tail<3>() = t - (s / 2) * vt + e * v.cross(vt);
   return xi;
+}
+
+/// log(g) of a Pose (log_rt above).
+template <class S>
+inline Vec6<S> log(const Pose<S>& g) noexcept {
+  return log_rt<S>(g.R, g.t);
 }
 
 /// Ad_g = [R 0; t^ R R], so that Ad_g xi = vee(g xi^ g^-1).

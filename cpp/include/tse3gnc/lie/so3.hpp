@@ -58,8 +58,9 @@ namespace detail {
 /// diagonal entry d_k = 4 q_k^2 (>= 1, since the four sum to 4) is c q with c = 4 q_k > 0. Choosing the
 /// largest keeps full precision near 0 and near pi; the selection is made by conditional moves, not
 /// branches, so random rotations cost no mispredictions. Also returns d_k, so q = col / (2 sqrt(d_k)).
-template <class S>
-inline Eigen::Matrix<S, 4, 1> scaled_quaternion(const Mat3<S>& R, S& dk) noexcept {
+/// R: a Mat3<S> or any 3x3 Eigen expression of scalar S (e.g. a view of a row-major array, read in place).
+template <class S, class M>
+inline Eigen::Matrix<S, 4, 1> scaled_quaternion(const M& R, S& dk) noexcept {
   const S r00 = R(0, 0), r11 = R(1, 1), r22 = R(2, 2);
   const S d[4] = {1 + r00 + r11 + r22, 1 + r00 - r11 - r22, 1 - r00 + r11 - r22, 1 - r00 - r11 + r22};
   const S s0 = R(2, 1) - R(1, 2), s1 = R(0, 2) - R(2, 0), s2 = R(1, 0) - R(0, 1);
@@ -82,8 +83,8 @@ inline Eigen::Matrix<S, 4, 1> scaled_quaternion(const Mat3<S>& R, S& dk) noexcep
 /// is in [0, pi]); for the SE(3) log also e = s^2 (1 - (t/2)cot(t/2))/t^2, the coefficient of
 /// v x (v x t) in J_l^-1 t, from the same quaternion (cot(t/2) = w/n) instead of a new sin and cos.
 /// Returning v and s separately lets the caller's cross products with v start before the atan is done.
-template <class S, bool kSe3>
-inline void log_parts(const Mat3<S>& R, Vec3<S>& v, S& s, S& e) noexcept {
+template <class S, bool kSe3, class M>
+inline void log_parts(const M& R, Vec3<S>& v, S& s, S& e) noexcept {
   using std::abs;
   using std::sqrt;
   S dk;
