@@ -16,15 +16,19 @@ if(NOT DEFINED PROJECT_IS_TOP_LEVEL)
   string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" PROJECT_IS_TOP_LEVEL)
 endif()
 
-option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${PROJECT_IS_TOP_LEVEL})
-option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The CMake convention BUILD_TESTING=OFF (as set by packagers) turns tests and benchmarks off by default, so
+# that configuring and installing this header-only library compiles nothing; TSE3GNC_BUILD_* still override.
+set(_tse3gnc_build_default ${PROJECT_IS_TOP_LEVEL})
+if(DEFINED BUILD_TESTING AND NOT BUILD_TESTING)
+  set(_tse3gnc_build_default OFF)
+endif()
+option(TSE3GNC_BUILD_TESTS "Build the gtest suite and the embedding test" ${_tse3gnc_build_default})
+option(TSE3GNC_BUILD_BENCH "Build the benchmarks" ${_tse3gnc_build_default})
 option(TSE3GNC_BUILD_PYTHON "Build the pybind11 module tse3gnc._core" OFF)
 option(TSE3GNC_INSTALL "Install the headers and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(TSE3GNC_NATIVE "Compile the Python module for this machine's CPU (-march=native)" OFF)
 option(TSE3GNC_SANITIZE "Build tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(TSE3GNC_TEST_FILTER "" CACHE STRING "Regex: build only the tests/cpp/test_*.cpp files whose name matches")
-set(TSE3GNC_TEST_GROUPS 0 CACHE STRING
-    "0: one test executable per tests/cpp/test_*.cpp; N > 0: N executables, each one translation unit (cmake/TestGroups.cmake)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -43,29 +47,81 @@ if(TSE3GNC_SANITIZE)
 endif()
 
 # ---------------------------------------------------------------------------------------------------------
+# The C interface (issue 17): tse3gnc::c, a small static library (cpp/src/c_api.cpp, header
+# tse3gnc/c/tse3gnc.h) compiled without exceptions and RTTI; it uses no heap. C users need neither Eigen nor
+# the C++ headers (the C++ link language is recorded in the export, so link with a C++-aware driver).
+option(TSE3GNC_BUILD_C "Build the C interface library tse3gnc::c" ${_tse3gnc_build_default})
+if(TSE3GNC_BUILD_C AND NOT SKBUILD)
+  add_library(tse3gnc_c STATIC cpp/src/c_api.cpp)
+  add_library(tse3gnc::c ALIAS tse3gnc_c)
+  set_target_properties(tse3gnc_c PROPERTIES EXPORT_NAME c POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(tse3gnc_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+                                              $<INSTALL_INTERFACE:include>)
+  target_link_libraries(tse3gnc_c PRIVATE $<BUILD_INTERFACE:tse3gnc> $<BUILD_INTERFACE:tse3gnc_warnings>)
+  target_compile_options(tse3gnc_c PRIVATE -fno-exceptions -fno-rtti)
+  target_compile_definitions(tse3gnc_c PRIVATE TSE3GNC_VERSION_STRING="${PROJECT_VERSION}"
+                             TSE3GNC_VERSION_MAJOR=${PROJECT_VERSION_MAJOR} TSE3GNC_VERSION_MINOR=${PROJECT_VERSION_MINOR}
+                             TSE3GNC_VERSION_PATCH=${PROJECT_VERSION_PATCH})
+endif()
+
+# ---------------------------------------------------------------------------------------------------------
 if(TSE3GNC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  include(cmake/TestGroups.cmake)
   file(GLOB TSE3GNC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
-  set(_selected "")
   foreach(src IN LISTS TSE3GNC_TEST_SOURCES)
     get_filename_component(name ${src} NAME_WE)
     if(TSE3GNC_TEST_FILTER AND NOT name MATCHES "${TSE3GNC_TEST_FILTER}")
       continue()
     endif()
-    list(APPEND _selected ${src})
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
+    target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings GTest::gtest GTest::gtest_main)
+    if(name MATCHES "^test_(c_api|float)" AND TARGET tse3gnc_c)
+      target_link_libraries(${name} PRIVATE tse3gnc_c)
+    endif()
+    if(name MATCHES "^test_no_exceptions")  # the embedded build (issue 17)
+      target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
-  if(TSE3GNC_TEST_GROUPS GREATER 0)
-    tse3gnc_grouped_tests("${_selected}" ${TSE3GNC_TEST_GROUPS})
-  else()
-    foreach(src IN LISTS _selected)
+
+  # Fuzzing (issue 17): libFuzzer targets over the parsers (tests/fuzz/fuzz_*.cpp), clang's sanitized build
+  # only. Each ctest is a short run (FUZZ_RUNS executions from the checked-in seed corpus; new inputs go to
+  # a scratch directory in the build tree, never into the corpus); `make fuzz` runs 1e6 each.
+  set(TSE3GNC_FUZZ_RUNS 10000 CACHE STRING "Executions per fuzz target in its ctest")
+  if(TSE3GNC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    file(GLOB TSE3GNC_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz_*.cpp)
+    foreach(src IN LISTS TSE3GNC_FUZZ_SOURCES)
       get_filename_component(name ${src} NAME_WE)
+      if(TSE3GNC_TEST_FILTER AND NOT name MATCHES "${TSE3GNC_TEST_FILTER}")
+        continue()
+      endif()
+      string(REPLACE "fuzz_" "" corpus ${name})
       add_executable(${name} ${src})
-      tse3gnc_test_target(${name})
+      target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
+      target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+      target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+      file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz/${corpus})
+      add_test(NAME fuzz.${corpus} COMMAND ${name} -runs=${TSE3GNC_FUZZ_RUNS} -seed=1 -max_len=4096 -timeout=10
+                                           ${CMAKE_BINARY_DIR}/fuzz/${corpus}
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/corpus/${corpus})
+      set_tests_properties(fuzz.${corpus} PROPERTIES TIMEOUT 300)
     endforeach()
   endif()
+  # The filter model contract (filter/model_contract.hpp): a model missing a member must fail to compile
+  # with a message naming it (syntax-only compiles of tests/cpp/contract/*.cpp).
+  foreach(_case IN ITEMS missing_lift:lift missing_jacobian:ekf_transition)
+    string(REPLACE ":" ";" _pair ${_case})
+    list(GET _pair 0 _file)
+    list(GET _pair 1 _member)
+    add_test(NAME filter.contract.${_file}
+             COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${CMAKE_CURRENT_SOURCE_DIR}/cpp/include
+                     -I${EIGEN3_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/contract/${_file}.cpp)
+    set_tests_properties(filter.contract.${_file} PROPERTIES PASS_REGULAR_EXPRESSION
+                                                             "filter model: missing `[^`]*${_member}")
+  endforeach()
 
   # Embedding: install into a staging prefix, then build cpp/examples against it as an outside project (with
   # the same compiler; in a sanitized build, with the sanitizers too).
@@ -85,7 +141,35 @@ if(TSE3GNC_BUILD_TESTS)
                      --build-options ${_example_options}
                      --test-command tse3gnc_example)
     set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+    # The C interface from a pure C program, against the C++ loop (cpp/examples/c).
+    if(TARGET tse3gnc_c)
+      set(_c_example_options ${_example_options})
+      if(CMAKE_CXX_COMPILER MATCHES "clang[+][+]")
+        string(REPLACE "clang++" "clang" _c_compiler ${CMAKE_CXX_COMPILER})
+        list(APPEND _c_example_options -DCMAKE_C_COMPILER=${_c_compiler})
+      elseif(CMAKE_CXX_COMPILER MATCHES "g[+][+]")
+        string(REPLACE "g++" "gcc" _c_compiler ${CMAKE_CXX_COMPILER})
+        list(APPEND _c_example_options -DCMAKE_C_COMPILER=${_c_compiler})
+      endif()
+      if(TSE3GNC_SANITIZE)
+        list(APPEND _c_example_options "-DCMAKE_C_FLAGS=${_flags}")
+      endif()
+      add_test(NAME embed.c_example
+               COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cpp/examples/c
+                       ${CMAKE_BINARY_DIR}/c_example --build-generator ${CMAKE_GENERATOR}
+                       --build-options ${_c_example_options}
+                       --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+      set_tests_properties(embed.c_example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+    endif()
   endif()
+
+  # BUILD_TESTING=OFF: a fresh configure, build and install of this tree compiles nothing and installs the
+  # package (cmake/check_no_testing.cmake).
+  add_test(NAME build.no_testing
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/no_testing -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_testing.cmake)
+  set_tests_properties(build.no_testing PROPERTIES TIMEOUT 300)
 endif()
 
 # ---------------------------------------------------------------------------------------------------------
@@ -130,6 +214,9 @@ if(TSE3GNC_INSTALL AND NOT SKBUILD)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY cpp/include/tse3gnc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS tse3gnc EXPORT tse3gncTargets)
+  if(TARGET tse3gnc_c)
+    install(TARGETS tse3gnc_c EXPORT tse3gncTargets)
+  endif()
   install(EXPORT tse3gncTargets NAMESPACE tse3gnc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
   configure_package_config_file(cmake/tse3gncConfig.cmake.in ${CMAKE_BINARY_DIR}/tse3gncConfig.cmake
                                 INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tse3gnc)
