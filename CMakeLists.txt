@@ -70,6 +70,17 @@ if(TSE3GNC_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB TSE3GNC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
+  # Precompiled header (issue 14): tests/cpp/test_pch.hpp (gtest, Eigen, the common library headers) is
+  # compiled once, in tse3gnc_test_pch, and every test executable with the same flags reuses it (REUSE_FROM),
+  # instead of each test file parsing those headers again. docs/benchmarks.md, "Test-suite cost".
+  option(TSE3GNC_TEST_PCH "Precompile the common headers of the C++ tests" ON)
+  if(TSE3GNC_TEST_PCH)
+    file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/tse3gnc_test_pch.cpp CONTENT "// The precompiled header's own TU\n")
+    add_library(tse3gnc_test_pch OBJECT ${CMAKE_BINARY_DIR}/tse3gnc_test_pch.cpp)
+    target_include_directories(tse3gnc_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp)
+    target_link_libraries(tse3gnc_test_pch PRIVATE tse3gnc::tse3gnc tse3gnc_warnings GTest::gtest)
+    target_precompile_headers(tse3gnc_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_pch.hpp)
+  endif()
   foreach(src IN LISTS TSE3GNC_TEST_SOURCES)
     get_filename_component(name ${src} NAME_WE)
     if(TSE3GNC_TEST_FILTER AND NOT name MATCHES "${TSE3GNC_TEST_FILTER}")
@@ -83,6 +94,8 @@ if(TSE3GNC_BUILD_TESTS)
     endif()
     if(name MATCHES "^test_no_exceptions")  # the embedded build (issue 17)
       target_compile_options(${name} PRIVATE -fno-exceptions -fno-rtti)
+    elseif(TSE3GNC_TEST_PCH)  # (a header precompiled with exceptions cannot serve -fno-exceptions)
+      target_precompile_headers(${name} REUSE_FROM tse3gnc_test_pch)
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
@@ -173,6 +186,15 @@ if(TSE3GNC_BUILD_TESTS)
 endif()
 
 # ---------------------------------------------------------------------------------------------------------
+# Code compiled for this machine's CPU (the benchmarks; the module with TSE3GNC_NATIVE). GCC 12 reports false
+# positives inside Eigen's packet code that depend on the CPU: (maybe-)uninitialized in its AVX-512
+# intrinsics, array-bounds (and its stringop relatives) with AVX2 only on an AMD EPYC, reached from
+# control/tracking.hpp (issue 14). A build must not fail on the CPU it meets, so these warnings are off for
+# these targets (the same code builds with them as errors in the test suite). TSE3GNC_MARCH checks another
+# CPU's build on this one, e.g. -DTSE3GNC_MARCH=haswell or znver3.
+set(TSE3GNC_MARCH native CACHE STRING "-march= of the benchmarks and of the module with TSE3GNC_NATIVE")
+set(TSE3GNC_MARCH_FLAGS -march=${TSE3GNC_MARCH} -Wno-maybe-uninitialized -Wno-uninitialized
+    "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds;-Wno-stringop-overflow;-Wno-stringop-overread>")
 if(TSE3GNC_BUILD_BENCH)
   file(GLOB TSE3GNC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench/bench_*.cpp)
   foreach(src IN LISTS TSE3GNC_BENCH_SOURCES)
@@ -180,9 +202,7 @@ if(TSE3GNC_BUILD_BENCH)
     add_executable(${name} ${src})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench)
     target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
-    # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics (Eigen's
-    # packet code) under -march=native.
-    target_compile_options(${name} PRIVATE -O3 -march=native -Wno-maybe-uninitialized -Wno-uninitialized)
+    target_compile_options(${name} PRIVATE -O3 ${TSE3GNC_MARCH_FLAGS})
   endforeach()
 endif()
 
@@ -196,7 +216,7 @@ if(TSE3GNC_BUILD_PYTHON OR SKBUILD)
   target_link_libraries(_core PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
   target_compile_options(_core PRIVATE -O3)
   if(TSE3GNC_NATIVE)
-    target_compile_options(_core PRIVATE -march=native -Wno-maybe-uninitialized -Wno-uninitialized)  # as above
+    target_compile_options(_core PRIVATE ${TSE3GNC_MARCH_FLAGS})  # as above
   endif()
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION tse3gnc)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -220,6 +221,21 @@ TEST(SE3, ExpOfLogIsIdentityIncludingPi) {
     g.t = random_vec(rng, 10.0);
     EXPECT_LE(maxabs(mat(se3::exp<double>(se3::log<double>(g))) - mat(g)), 1e-13);
   }
+}
+
+// se3::log_rt reads R and t in place from any Eigen expressions: on the blocks of a row-major 4x4 array (as
+// the Python bindings pass them) it gives the same bits as se3::log of the Pose.
+TEST(SE3, LogOfRowMajorViewsIsBitIdenticalToLogOfThePose) {
+  std::mt19937_64 rng(18);
+  for (double a : edge_angles())
+    for (const V6& xi : tangents(a, rng)) {
+      const Pose g = se3::exp<double>(xi);
+      const Eigen::Matrix<double, 4, 4, Eigen::RowMajor> T = mat(g);
+      const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> view(T.data());
+      const V6 ref = se3::log<double>(g);
+      const V6 got = se3::log_rt<double>(view.topLeftCorner<3, 3>(), view.topRightCorner<3, 1>());
+      ASSERT_EQ(std::memcmp(got.data(), ref.data(), sizeof(double) * 6), 0) << xi.transpose();
+    }
 }
 
 // Central differences: left, vee(log(exp(xi + h e_i) exp(xi)^-1)) over +-h must equal J_l e_i;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -147,6 +148,37 @@ TEST(SO3, QuaternionRoundTrip) {
       EXPECT_LE(maxabs(so3::from_quaternion<double>(q) - R), 1e-15) << a;
       EXPECT_NEAR(q(0), std::cos(a / 2), 1e-15) << a;  // w = cos(theta/2)
     }
+}
+
+// so3::detail::scaled_quaternion selects the column of 4 q q^T with the largest diagonal entry (the first on
+// ties) by conditional moves; the same selection written as an index into the 4x4 table must give the same
+// bits, for random rotations, near 0 and pi (where two diagonal entries nearly tie) and for exact ties.
+TEST(SO3, ScaledQuaternionSelectionIsBitIdenticalToTheIndexedTable) {
+  auto indexed = [](const M3& R, double& dk) {
+    const double d[4] = {1 + R(0, 0) + R(1, 1) + R(2, 2), 1 + R(0, 0) - R(1, 1) - R(2, 2),
+                         1 - R(0, 0) + R(1, 1) - R(2, 2), 1 - R(0, 0) - R(1, 1) + R(2, 2)};
+    const double s0 = R(2, 1) - R(1, 2), s1 = R(0, 2) - R(2, 0), s2 = R(1, 0) - R(0, 1);
+    const double p0 = R(0, 1) + R(1, 0), p1 = R(0, 2) + R(2, 0), p2 = R(1, 2) + R(2, 1);
+    const double col[4][4] = {{d[0], s0, s1, s2}, {s0, d[1], p0, p1}, {s1, p0, d[2], p2}, {s2, p1, p2, d[3]}};
+    int k = 0;
+    for (int i = 1; i < 4; ++i) k = d[i] > d[k] ? i : k;
+    dk = d[k];
+    return Eigen::Vector4d(col[k][0], col[k][1], col[k][2], col[k][3]);
+  };
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> n01;
+  std::vector<M3> Rs = {M3::Identity(), M3(Eigen::Vector3d(1, -1, -1).asDiagonal()),
+                        M3(Eigen::Vector3d(-1, -1, 1).asDiagonal())};
+  for (double a : edge_angles())
+    for (const V3& e : axes(rng)) Rs.push_back(so3::exp<double>(V3(a * e)));
+  for (int i = 0; i < 20000; ++i) Rs.push_back(so3::exp<double>(V3(tse3gnc_test::draw<3>(n01, rng))));
+  for (const M3& R : Rs) {
+    double dk = 0, dk_ref = 1;
+    const Eigen::Vector4d c = so3::detail::scaled_quaternion<double>(R, dk);
+    const Eigen::Vector4d c_ref = indexed(R, dk_ref);
+    ASSERT_EQ(std::memcmp(&dk, &dk_ref, sizeof dk), 0) << R;
+    ASSERT_EQ(std::memcmp(c.data(), c_ref.data(), sizeof(double) * 4), 0) << R;
+  }
 }
 
 // Central differences of theta -> exp(theta): left, vee(log(exp(theta + h e_i) exp(theta)^T)) / (2h) over
