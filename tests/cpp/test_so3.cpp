@@ -167,8 +167,16 @@ TEST(SO3, ScaledQuaternionSelectionIsBitIdenticalToTheIndexedTable) {
   };
   std::mt19937_64 rng(12);
   std::normal_distribution<double> n01;
+  // Exact ties of the largest diagonal entries: a quarter turn about a coordinate axis (d_0 = d_k = 2).
   std::vector<M3> Rs = {M3::Identity(), M3(Eigen::Vector3d(1, -1, -1).asDiagonal()),
                         M3(Eigen::Vector3d(-1, -1, 1).asDiagonal())};
+  for (int k = 0; k < 3; ++k) {
+    M3 R = M3::Zero();
+    R(k, k) = 1;
+    R((k + 1) % 3, (k + 2) % 3) = -1;
+    R((k + 2) % 3, (k + 1) % 3) = 1;
+    Rs.push_back(R);
+  }
   for (double a : edge_angles())
     for (const V3& e : axes(rng)) Rs.push_back(so3::exp<double>(V3(a * e)));
   for (int i = 0; i < 20000; ++i) Rs.push_back(so3::exp<double>(V3(tse3gnc_test::draw<3>(n01, rng))));
