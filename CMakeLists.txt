@@ -93,6 +93,8 @@ endif()
 
 # ---------------------------------------------------------------------------------------------------------
 if(TSE3GNC_BUILD_BENCH)
+  # -march of the benchmarks: native by default; x86-64 measures a build without wide vectors (no AVX).
+  set(TSE3GNC_BENCH_ARCH "native" CACHE STRING "-march= value for the benchmark executables")
   file(GLOB TSE3GNC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench/bench_*.cpp)
   foreach(src IN LISTS TSE3GNC_BENCH_SOURCES)
     get_filename_component(name ${src} NAME_WE)
@@ -101,7 +103,8 @@ if(TSE3GNC_BUILD_BENCH)
     target_link_libraries(${name} PRIVATE tse3gnc::tse3gnc tse3gnc_warnings)
     # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics (Eigen's
     # packet code) under -march=native.
-    target_compile_options(${name} PRIVATE -O3 -march=native -Wno-maybe-uninitialized -Wno-uninitialized)
+    target_compile_options(${name} PRIVATE -O3 -march=${TSE3GNC_BENCH_ARCH} -Wno-maybe-uninitialized
+                                           -Wno-uninitialized)
   endforeach()
 endif()
 

@@ -29,9 +29,13 @@ inline void symmetrize(Mat& A) noexcept {
 /// eigenvalues of C are floored at 2 N floor_rel times its largest and P = D^1/2 C D^1/2 is rebuilt, so a
 /// well-known coordinate (1e-11 rad^2 beside 1e4 m^2) keeps its variance. A non-positive or non-finite
 /// diagonal has no scale: then P's own eigenvalues are floored at max(floor_rel * largest |eigenvalue|,
-/// floor_abs). Returns true if it repaired.
+/// floor_abs). Returns true if it repaired. If P is accepted and `chol` is given, *chol = D^1/2 L, the
+/// lower Cholesky factor of P itself (P = D^1/2 C D^1/2), for the filter's next use of chol(P); `*chol_ok`
+/// says whether it was set (not after a repair).
 template <class S, int N>
-inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_abs) noexcept {
+inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_abs,
+                              Eigen::Matrix<S, N, N>* chol = nullptr, bool* chol_ok = nullptr) noexcept {
+  if (chol_ok) *chol_ok = false;
   using MatN = Eigen::Matrix<S, N, N>;
   const Eigen::Matrix<S, N, 1> d = P.diagonal();
   if (d.allFinite() && d.minCoeff() > S(0)) {
@@ -41,7 +45,13 @@ inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_ab
     if (llt.info() == Eigen::Success) {
       MatN Linv = MatN::Identity();
       llt.matrixL().solveInPlace(Linv);
-      if (Linv.squaredNorm() <= S(1) / floor_rel) return false;
+      if (Linv.squaredNorm() <= S(1) / floor_rel) {
+        if (chol) {
+          *chol = d.cwiseSqrt().asDiagonal() * MatN(llt.matrixL());
+          if (chol_ok) *chol_ok = true;
+        }
+        return false;
+      }
     }
     if (C.allFinite()) {
       Eigen::SelfAdjointEigenSolver<MatN> es(C);

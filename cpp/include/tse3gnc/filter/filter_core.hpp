@@ -76,7 +76,7 @@ class FilterCore {
     symmetrize(P_);
     symmetrize(Q_);
     symmetrize(R_);
-    repair(P_);
+    repair_and_factor(P_);
   }
 
   const State& state() const noexcept { return x_; }
@@ -108,7 +108,7 @@ class FilterCore {
     P_ = P;
     t_ = t;
     symmetrize(P_);
-    repair(P_);
+    repair_and_factor(P_);
   }
   /// Symmetrize and, if P is not positive definite, floor its eigenvalues. Returns true if it repaired.
   bool repair(MatN& P) const noexcept {
@@ -126,7 +126,7 @@ class FilterCore {
     if (self().predicted_covariance(u, dt, x_pred, Pn) != Status::ok) return Status::rejected;
     if (!Pn.allFinite()) return Status::rejected;
     symmetrize(Pn);
-    const bool repaired = repair(Pn);
+    const bool repaired = repair_and_factor(Pn);
     x_ = x_pred;
     P_ = Pn;
     t_ += dt;
@@ -213,7 +213,7 @@ class FilterCore {
       return res;
     }
     if (NG == 1) res.gated_groups = 0;
-    const bool repaired = repair(P);
+    const bool repaired = repair_and_factor(P);
     x_ = x;
     P_ = P;
     res.status = repaired ? Status::repaired : Status::ok;
@@ -221,6 +221,10 @@ class FilterCore {
   }
 
  protected:
+  /// chol(P_), the lower factor, when the last repair factored P_ without changing it (the repair forms it
+  /// from its own factorization, covariance.hpp), else nullptr: the filter need not factor P_ again.
+  const MatN* cached_chol() const noexcept { return chol_ok_ ? &chol_ : nullptr; }
+
   // Default hooks (a filter hides them when it caches something derived from the options or Q).
   void options_changed() noexcept {}
   void process_noise_changed() noexcept {}
@@ -234,6 +238,13 @@ class FilterCore {
   S t_;
 
  private:
+  MatN chol_;  ///< chol(P_) when chol_ok_ (cached_chol)
+  bool chol_ok_ = false;
+  /// repair() of the covariance that becomes P_, keeping the factor the repair's check computed.
+  bool repair_and_factor(MatN& P) noexcept {
+    return repair_covariance<S, N>(P, opt_.eig_floor_rel, opt_.eig_floor_abs, &chol_, &chol_ok_);
+  }
+
   Derived& self() noexcept { return static_cast<Derived&>(*this); }
   const Derived& self() const noexcept { return static_cast<const Derived&>(*this); }
 };

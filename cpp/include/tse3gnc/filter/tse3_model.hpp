@@ -8,7 +8,10 @@
 // 29).
 #pragma once
 
+#include <type_traits>
+
 #include "tse3gnc/dynamics/propagate.hpp"
+#include "tse3gnc/dynamics/propagate_batch.hpp"
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/filter/measurement.hpp"
 #include "tse3gnc/lie/se3.hpp"
@@ -57,6 +60,7 @@ struct Tse3Model {
   int substeps = 1;
   Measurement measurement = Measurement::pose;
   Vec12<S> bias = Vec12<S>::Zero();  ///< constant measurement bias b: h(x) = h0(x) (+) b
+  bool batched = true;  ///< propagate the UKF's sigma points in packs where possible (propagate_points)
 
   State retract(const State& x, const Vec12<S>& xi) const noexcept { return tse3_retract<S>(x, xi); }
   Vec12<S> lift(const State& x_hat, const State& x) const noexcept { return tse3_lift<S>(x_hat, x); }
@@ -68,6 +72,44 @@ struct Tse3Model {
     status = dynamics::propagate<S>(method, body, field, spin_rate, t, u, dt, substeps, y);
     if (status != Status::ok) return x;
     return tse3_retract<S>(y, w);
+  }
+
+  /// Optional hook (ukf.hpp): y_k = f(phi(x, xi_k), u, 0) for k < count, the UKF's state sigma points.
+  /// With RKMK4 and a field that has a pack form (dynamics/propagate_batch.hpp) they are propagated
+  /// simd::kLanes at a time through the same templates, lane for lane the scalar operations; otherwise,
+  /// or with `batched = false`, one at a time. The first failing status is returned.
+  Status propagate_points(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt,
+                          State* y) const noexcept {
+    constexpr int W = simd::kLanes;
+    if constexpr (std::is_same_v<S, double> && dynamics::BatchField<W, Field>::exists) {
+      dynamics::BatchDynamics<W, Field> d;
+      if (batched) d.make(method, body, field);
+      if (d.ok) {
+        using P = simd::Pack<W>;
+        const tse3gnc::State<P> xb{x.R.template cast<P>(), x.r.template cast<P>(), x.omega.template cast<P>(),
+                                   x.v.template cast<P>()};
+        for (int k0 = 0; k0 < count; k0 += W) {
+          Vec12<P> xib;
+          for (int i = 0; i < W; ++i)
+            simd::set_lane(xib, i, k0 + i < count ? xi[k0 + i] : Vec12<S>::Zero().eval());
+          // The noise w = 0 of propagate() is an exact identity (exp(0) = I), so it is not applied.
+          tse3gnc::State<P> xs = tse3_retract<P>(xb, xib);
+          const Status st = dynamics::propagate_batch<W>(d, spin_rate, t, u, dt, substeps, xs);
+          if (st != Status::ok) return st;
+          State lanes[W];
+          dynamics::scatter<W>(xs, lanes);
+          for (int i = 0; i < W && k0 + i < count; ++i) y[k0 + i] = lanes[i];
+        }
+        return Status::ok;
+      }
+    }
+    const Vec12<S> w0 = Vec12<S>::Zero();
+    for (int k = 0; k < count; ++k) {
+      Status st = Status::ok;
+      y[k] = propagate(retract(x, xi[k]), u, w0, t, dt, st);
+      if (st != Status::ok) return st;
+    }
+    return Status::ok;
   }
 
   Vec12<S> predict_measurement(const State& x) const noexcept {

@@ -52,12 +52,29 @@ struct SigmaWeights {
   S mean_term(int n) const noexcept { return wc0 + 2 * S(n) * wj - 2; }
 };
 
+namespace detail {
+/// Optional model hook: `Status propagate_points(const State& x, const VecN* xi, int count, const Input& u,
+/// S t, S dt, State* y) const` gives y_k = f(phi(x, xi_k), u, 0) for k < count, as the scalar calls would
+/// (a model may propagate them in SIMD batches; tse3_model.hpp).
+template <class M, class = void>
+struct has_propagate_points : std::false_type {};
+template <class M>
+struct has_propagate_points<M, std::void_t<decltype(std::declval<const M&>().propagate_points(
+                                   std::declval<const typename M::State&>(),
+                                   std::declval<const Eigen::Matrix<typename M::Scalar, M::N, 1>*>(), 0,
+                                   std::declval<const typename M::Input&>(), typename M::Scalar(),
+                                   typename M::Scalar(), std::declval<typename M::State*>()))>>
+    : std::true_type {};
+}  // namespace detail
+
 template <class Model>
 class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scalar>> {
   using Core = FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scalar>>;
   friend Core;
 
  public:
+  using Core::N;
+  using Core::Q;
   using typename Core::MatM;
   using typename Core::MatN;
   using typename Core::MatQ;
@@ -66,8 +83,6 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   using typename Core::State;
   using typename Core::VecN;
   using typename Core::VecQ;
-  using Core::N;
-  using Core::Q;
   static constexpr bool joseph = false;  ///< P = P - K P_zz K^T (filter_core.hpp)
 
   Ukf(const Model& model, const State& x0, const MatN& P0, const MatQ& Qn, const MatM& Rn,
@@ -102,21 +117,32 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   Status predicted_covariance(const Input& u, S dt, const State& x_pred, MatN& Pn) const noexcept {
     Status st = Status::ok;
     const VecQ w0 = VecQ::Zero();
+    (void)w0;  // used by the scalar paths only
     // State sigma points: +-sqrt(n + lambda) columns of chol(P) (Eq. 38-39, 41, 44).
-    Eigen::LLT<MatN> llt(P_);
-    if (llt.info() != Eigen::Success) return Status::rejected;  // cannot happen: P is kept PD
-    const MatN L = llt.matrixL();
+    MatN L;
+    if (!factor(P_, L)) return Status::rejected;  // cannot happen: P is kept PD
+    // The 2N points in the order j = 0, 1, ..., each with the sign -, +.
+    VecN xi[2 * N];
+    State xs[2 * N];
+    for (int j = 0; j < N; ++j) {
+      xi[2 * j] = (S(-1) * wd_.sqrt_n_lambda) * L.col(j);
+      xi[2 * j + 1] = (S(1) * wd_.sqrt_n_lambda) * L.col(j);
+    }
+    if constexpr (detail::has_propagate_points<Model>::value) {
+      // The model propagates them all at once (batched, tse3_model.hpp): f(phi(x, xi_k), u, 0).
+      if (model_.propagate_points(x_, xi, 2 * N, u, t_, dt, xs) != Status::ok) return Status::rejected;
+    } else {
+      for (int k = 0; k < 2 * N; ++k) {
+        xs[k] = model_.propagate(model_.retract(x_, xi[k]), u, w0, t_, dt, st);
+        if (st != Status::ok) return Status::rejected;
+      }
+    }
     VecN sum = VecN::Zero();
     MatN outer = MatN::Zero();
-    for (int j = 0; j < N; ++j) {
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const VecN xi = (S(sgn) * wd_.sqrt_n_lambda) * L.col(j);
-        const State xs = model_.propagate(model_.retract(x_, xi), u, w0, t_, dt, st);
-        if (st != Status::ok) return Status::rejected;
-        const VecN e = model_.lift(x_pred, xs);
-        sum += e;
-        outer.noalias() += e * e.transpose();
-      }
+    for (int k = 0; k < 2 * N; ++k) {
+      const VecN e = model_.lift(x_pred, xs[k]);
+      sum += e;
+      outer.noalias() += e * e.transpose();
     }
     VecN mean = wd_.wj * sum;
     MatN P1 = wd_.wj * outer + wd_.mean_term(N) * (mean * mean.transpose());
@@ -153,9 +179,8 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   bool innovation(const Meas& meas, const State& x, const MatN& P, const Eigen::Matrix<S, G, 1>& z, int g,
                   Innovation<S, N, G>& in) const noexcept {
     using VecG = Eigen::Matrix<S, G, 1>;
-    Eigen::LLT<MatN> llt(P);
-    if (llt.info() != Eigen::Success) return false;
-    const MatN L = llt.matrixL();
+    MatN L;
+    if (!factor(P, L)) return false;
     const VecG z0 = meas.predict(model_, x, g);
     VecG ysum = VecG::Zero();
     Eigen::Matrix<S, G, G> Pyy = Eigen::Matrix<S, G, G>::Zero();
@@ -174,6 +199,19 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
     // sum_j xi_j = 0, so sum_j w_j xi_j (y_j - ybar)^T = w_j sum_j xi_j y_j^T.
     in.Pxz = wu_.wj * Pxy;
     in.r = meas.residual(model_, z, z0, g) - ybar;
+    return true;
+  }
+
+  /// L = chol(P): the factor the last repair kept when P is P_ (filter_core.hpp), else a new Cholesky.
+  bool factor(const MatN& P, MatN& L) const noexcept {
+    const MatN* c = Core::cached_chol();
+    if (c != nullptr && (&P == &P_ || (P.array() == P_.array()).all())) {
+      L = *c;
+      return true;
+    }
+    Eigen::LLT<MatN> llt(P);
+    if (llt.info() != Eigen::Success) return false;
+    L = llt.matrixL();
     return true;
   }
 

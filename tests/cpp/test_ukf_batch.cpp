@@ -1,0 +1,161 @@
+// The batched sigma-point propagation (simd/pack.hpp, dynamics/propagate_batch.hpp, the Tse3Model's
+// propagate_points hook used by ukf.hpp) against the scalar path it replaces: lane for lane the same
+// states, the same filter (state and P) over 1000 steps, per-lane branches (small-angle series in some
+// lanes, closed forms in others), failures of one lane, the runtime-selected field, no heap allocation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "filter_fixture.hpp"
+#include "tse3gnc/dynamics/gravity/model.hpp"
+#include "tse3gnc/filter/ukf.hpp"
+
+namespace {
+
+/// max_i |a_i - b_i| / max(max_i |b_i|, tiny) over the entries of the rotation, position, rate and velocity.
+double state_rel(const State<double>& a, const State<double>& b) {
+  auto rel = [](const auto& x, const auto& y) {
+    return (x - y).cwiseAbs().maxCoeff() / std::max(y.cwiseAbs().maxCoeff(), 1e-300);
+  };
+  return std::max({rel(a.R, b.R), rel(a.r, b.r), rel(a.omega, b.omega), rel(a.v, b.v)});
+}
+
+/// 24 sigma-point offsets of the UKF's size (alpha 1e-3 on the default P0) and some large ones.
+void offsets(std::mt19937_64& rng, double scale, Vec12<double>* xi, int n) {
+  const Mat12<double> P = diag_var(0.05, 20, 0.02, 0.1);
+  for (int k = 0; k < n; ++k) xi[k] = scale * sample(rng, P);
+}
+
+TEST(UkfBatch, LanesGiveTheScalarStates) {
+  std::mt19937_64 rng(1);
+  Model m = bennu_model();
+  for (int trial = 0; trial < 20; ++trial) {
+    const State<double> x = trial == 0 ? bennu_x0() : random_state(rng, 3.0, 2000);
+    Vec12<double> xi[24];
+    offsets(rng, trial % 2 == 0 ? 3.5e-3 : 1.0, xi, 24);
+    State<double> yb[24], ys[24];
+    m.batched = true;
+    const Status sb = m.propagate_points(x, xi, 24, Vec6<double>(0.01, 0, 0, 0, 0.1, 0), 12.3, 0.1, yb);
+    m.batched = false;
+    const Status ss = m.propagate_points(x, xi, 24, Vec6<double>(0.01, 0, 0, 0, 0.1, 0), 12.3, 0.1, ys);
+    ASSERT_EQ(sb, Status::ok);
+    ASSERT_EQ(ss, Status::ok);
+    double worst = 0;
+    for (int k = 0; k < 24; ++k) worst = std::max(worst, state_rel(yb[k], ys[k]));
+    EXPECT_LE(worst, 1e-14) << "trial " << trial;
+    // And the scalar path is the model's propagate() of the retracted point.
+    Status st = Status::ok;
+    const State<double> y5 = m.propagate(m.retract(x, xi[5]), Vec6<double>(0.01, 0, 0, 0, 0.1, 0),
+                                         Vec12<double>::Zero(), 12.3, 0.1, st);
+    EXPECT_EQ(state_rel(ys[5], y5), 0.0);
+  }
+}
+
+TEST(UkfBatch, PerLaneBranchesAndOddCounts) {
+  // A body at rest with sigma points that rotate in some lanes only: the small-angle series of exp and
+  // its coefficients are taken lane by lane, as the scalar path takes them point by point. An odd count
+  // leaves a partial last pack.
+  Model m = bennu_model();
+  m.substeps = 3;
+  State<double> x = bennu_x0();
+  x.omega.setZero();
+  Vec12<double> xi[7];
+  for (int k = 0; k < 7; ++k) {
+    xi[k].setZero();
+    xi[k](3 + k % 3) = 0.5 * (k + 1);                         // a position offset
+    if (k % 2 == 1) xi[k](k % 3) = std::pow(10.0, -2.0 * k);  // 1e-2 ... 1e-10 rad
+    if (k == 3) xi[k](6) = 0.7;                               // a rate: the stages rotate
+  }
+  State<double> yb[7], ys[7];
+  m.batched = true;
+  ASSERT_EQ(m.propagate_points(x, xi, 7, Vec6<double>::Zero(), 0.0, 0.1, yb), Status::ok);
+  m.batched = false;
+  ASSERT_EQ(m.propagate_points(x, xi, 7, Vec6<double>::Zero(), 0.0, 0.1, ys), Status::ok);
+  for (int k = 0; k < 7; ++k) EXPECT_LE(state_rel(yb[k], ys[k]), 1e-14) << k;
+}
+
+TEST(UkfBatch, OneFailingLaneFailsTheBatch) {
+  Model m = bennu_model();
+  State<double> x = bennu_x0();
+  Vec12<double> xi[8];
+  for (auto& e : xi) e.setZero();
+  xi[6].segment<3>(3) = -x.r * 0.95;  // inside Bennu's reference sphere
+  State<double> y[8];
+  m.batched = true;
+  EXPECT_EQ(m.propagate_points(x, xi, 8, Vec6<double>::Zero(), 0.0, 0.1, y), Status::inside_body);
+  m.batched = false;
+  EXPECT_EQ(m.propagate_points(x, xi, 8, Vec6<double>::Zero(), 0.0, 0.1, y), Status::inside_body);
+}
+
+/// Run the batched and the scalar filter side by side over `steps` steps of the same measurements of a
+/// noisy truth; returns the largest relative differences of the state and of P (|dP|_max / |P|_max).
+/// dP is the larger of |dP|_max / |P|_max, the normalized max |D^-1 dP D^-1| (D = sqrt(diag P)) and the
+/// fixture's block-scaled relative difference: every entry of P is compared on its own scale too.
+template <class F>
+void side_by_side(const filter::Tse3Model<double, F>& model, int steps, double& dx, double& dP) {
+  using M = filter::Tse3Model<double, F>;
+  std::mt19937_64 rng(7);
+  const Mat12<double> P0 = diag_var(0.05, 20, 0.02, 0.1), Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2),
+                      Rn = diag_var(0.02, 5, 0.01, 0.05);
+  M mb = model, ms = model;
+  mb.batched = true;
+  ms.batched = false;
+  filter::Ukf<M> fb(mb, bennu_x0(), P0, Qn, Rn), fs(ms, bennu_x0(), P0, Qn, Rn);
+  State<double> xt = mb.retract(bennu_x0(), sample(rng, P0));
+  dx = dP = 0;
+  for (int k = 0; k < steps; ++k) {
+    Status st = Status::ok;
+    xt = mb.propagate(xt, Vec6<double>::Zero(), sample(rng, Qn), 0.1 * k, 0.1, st);
+    ASSERT_EQ(st, Status::ok);
+    const Vec12<double> z = filter::measure_noisy(Measurement::pose, xt, sample(rng, Rn));
+    const Status pb = fb.predict(Vec6<double>::Zero(), 0.1), ps = fs.predict(Vec6<double>::Zero(), 0.1);
+    ASSERT_EQ(pb, ps);
+    ASSERT_EQ(fb.update(z).status, fs.update(z).status);
+    dx = std::max(dx, state_rel(fb.state(), fs.state()));
+    const Mat12<double>&Pb = fb.covariance(), &Ps = fs.covariance();
+    dP = std::max({dP, (Pb - Ps).cwiseAbs().maxCoeff() / Ps.cwiseAbs().maxCoeff(), normalized_diff(Pb, Ps),
+                   scaled_rel(Pb, Ps)});
+  }
+}
+
+TEST(UkfBatch, FilterEqualsTheScalarFilterOver1000Steps) {
+  double dx = 0, dP = 0;
+  side_by_side(bennu_model(), 1000, dx, dP);
+  std::printf("batched vs scalar UKF, 1000 steps: state %.3g, P %.3g (relative)\n", dx, dP);
+  EXPECT_LE(dx, 1e-12);
+  EXPECT_LE(dP, 1e-12);
+}
+
+TEST(UkfBatch, RuntimeSelectedFieldIsBatchedToo) {
+  filter::Tse3Model<double, gravity::Model<double>> m;
+  const Model b = bennu_model();
+  m.body = b.body;
+  m.field = b.field;
+  m.spin_rate = b.spin_rate;
+  double dx = 0, dP = 0;
+  side_by_side(m, 200, dx, dP);
+  EXPECT_LE(dx, 1e-12);
+  EXPECT_LE(dP, 1e-12);
+  // It does take the batched path: the pack form exists for a Model holding a Degree2 field, not for
+  // another field (which then takes the scalar path).
+  dynamics::BatchDynamics<simd::kLanes, gravity::Model<double>> d;
+  d.make(dynamics::Method::rkmk4, m.body, m.field);
+  EXPECT_TRUE(d.ok);
+  d.make(dynamics::Method::lgvi, m.body, m.field);
+  EXPECT_FALSE(d.ok);
+  d.make(dynamics::Method::rkmk4, m.body, gravity::Model<double>(gravity::PointMass<double>(5.2)));
+  EXPECT_FALSE(d.ok);
+}
+
+TEST(UkfBatch, NoHeapAllocation) {
+  const Mat12<double> P0 = diag_var(0.05, 20, 0.02, 0.1), Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2),
+                      Rn = diag_var(0.02, 5, 0.01, 0.05);
+  filter::Ukf<Model> f(bennu_model(), bennu_x0(), P0, Qn, Rn);
+  const Vec12<double> z = filter::measure(Measurement::pose, bennu_x0());
+  EXPECT_EQ(allocations_over_steps(f, z, 20), 0);
+}
+
+}  // namespace
