@@ -82,7 +82,7 @@ TEST(UkfBatch, OneFailingLaneFailsTheBatch) {
   State<double> x = bennu_x0();
   Vec12<double> xi[8];
   for (auto& e : xi) e.setZero();
-  xi[6].segment<3>(3) = -x.r * 0.95;  // inside Bennu's reference sphere
+  xi[6].segment<3>(3) = -0.95 * (x.R.transpose() * x.r);  // r + R rho = 0.05 r: inside Bennu's sphere
   State<double> y[8];
   m.batched = true;
   EXPECT_EQ(m.propagate_points(x, xi, 8, Vec6<double>::Zero(), 0.0, 0.1, y), Status::inside_body);

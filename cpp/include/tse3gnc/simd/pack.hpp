@@ -10,6 +10,7 @@
 // fail` all fail when any lane fails). A branch that selects between two formulas must be taken per lane:
 // the coefficient functions of lie/series.hpp that branch are specialized for packs below (each lane calls
 // the scalar function), and the transcendental functions apply the scalar library function lane by lane.
+// Only the arithmetic, sqrt and the comparisons run across the lanes.
 #pragma once
 
 #include <Eigen/Core>
@@ -120,57 +121,6 @@ inline Pack<W> select(const Mask<W>& m, const Pack<W>& a, const Pack<W>& b) noex
   return r;
 }
 
-/// round(x) to the nearest integer (ties to even) for |x| < 2^51, by the 1.5 * 2^52 shift: adds and
-/// compares only, so it vectorises without SSE4.1's round instruction.
-template <int W>
-inline Pack<W> round_int(const Pack<W>& x) noexcept {
-  const double shift = 6755399441055744.0;
-  Pack<W> r;
-  for (int i = 0; i < W; ++i) r.v[i] = (x.v[i] + shift) - shift;  // not reassociated without -ffast-math
-  return r;
-}
-
-/// sin and cos of every lane, vectorisable (Cody-Waite reduction by pi/2 in three parts, then the
-/// minimax polynomials of Cephes' sin.c on [-pi/4, pi/4]; within 2 ulp of the library functions). Lanes
-/// beyond |x| = 2^20, where the three-part reduction loses bits, take the library functions.
-template <int W>
-inline void sincos(const Pack<W>& x, Pack<W>& s, Pack<W>& c) noexcept {
-  bool big = false;
-  for (int i = 0; i < W; ++i) big = big || !(std::abs(x.v[i]) <= 1048576.0);
-  if (big) {
-    for (int i = 0; i < W; ++i) s.v[i] = std::sin(x.v[i]), c.v[i] = std::cos(x.v[i]);
-    return;
-  }
-  constexpr double two_over_pi = 0.63661977236758134308;
-  constexpr double dp1 = 1.57079625129699707031, dp2 = 7.54978941586159635335e-8,
-                   dp3 = 5.39030285815811905290e-15;  // pi/2 in three parts (2 x Cephes' DP1-3)
-  constexpr double sc[6] = {1.58962301576546568060e-10, -2.50507477628578072866e-8,
-                            2.75573136213857245213e-6,  -1.98412698295895385996e-4,
-                            8.33333333332211858878e-3,  -1.66666666666666307295e-1};
-  constexpr double cc[6] = {-1.13585365213876817300e-11, 2.08757008419747316778e-9,
-                            -2.75573141792967388112e-7,  2.48015872888517045348e-5,
-                            -1.38888888888730564116e-3,  4.16666666666665929218e-2};
-  const Pack<W> k = round_int(x * Pack<W>(two_over_pi));
-  const Pack<W> z = ((x - k * Pack<W>(dp1)) - k * Pack<W>(dp2)) - k * Pack<W>(dp3);
-  const Pack<W> zz = z * z;
-  Pack<W> ps(sc[0]), pc(cc[0]);
-  for (int j = 1; j < 6; ++j) {
-    ps = ps * zz + Pack<W>(sc[j]);
-    pc = pc * zz + Pack<W>(cc[j]);
-  }
-  const Pack<W> sz = z + z * zz * ps;                                // sin z
-  const Pack<W> cz = Pack<W>(1) - Pack<W>(0.5) * zz + zz * zz * pc;  // cos z
-  // The quadrant q = k mod 4 (k integral): floor(k/4) = round(k/4 - 3/8).
-  const Pack<W> q = k - Pack<W>(4) * round_int(k * Pack<W>(0.25) - Pack<W>(0.375));
-  for (int i = 0; i < W; ++i) {
-    const double qi = q.v[i], si = sz.v[i], ci = cz.v[i];
-    const bool odd = qi == 1.0 || qi == 3.0;
-    const double sv = odd ? ci : si, cv = odd ? si : ci;
-    s.v[i] = qi >= 2.0 ? -sv : sv;                 // sin: s, c, -s, -c
-    c.v[i] = (qi == 1.0 || qi == 2.0) ? -cv : cv;  // cos: c, -s, -c, s
-  }
-}
-
 /// Lane i of a pack-valued Eigen matrix, as a double matrix (and back).
 template <int W, int R, int C>
 inline Eigen::Matrix<double, R, C> lane(const Eigen::Matrix<Pack<W>, R, C>& A, int i) noexcept {
@@ -214,19 +164,14 @@ struct NumTraits<tse3gnc::simd::Pack<W>> : NumTraits<double> {
 // branch its own angle takes.
 namespace tse3gnc::lie_detail {
 
-/// sin t / t and (1 - cos t)/t^2 as the scalar sinc_cosc, with the pack sincos: the series lanes give
-/// the scalar result exactly, the closed-form lanes agree with it to a few ulp of sin and cos.
+/// Each lane calls the scalar function: the branch its own angle takes and the library's sin and cos (as
+/// the scalar path), so every lane gives the scalar result exactly. (A vectorised sincos within 1 ulp of
+/// the library moved the filter's P by 1e-9 relative over 1000 steps, test_ukf_batch.cpp: the UKF's small
+/// spread amplifies round-off, so the batched path keeps the scalar functions.)
 template <>
 inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, simd::Pack<simd::kLanes>& a,
                                                 simd::Pack<simd::kLanes>& b) noexcept {
-  using P = simd::Pack<simd::kLanes>;
-  const simd::Mask<simd::kLanes> small = t2 < P(tol::exp_series * tol::exp_series);
-  const P h = sqrt(t2) / P(2);
-  P sh, ch;
-  simd::sincos(h, sh, ch);
-  const P sinch = sh / h;
-  a = simd::select(small, horner(t2, kSinc.c), sinch * ch);
-  b = simd::select(small, horner(t2, kCosc.c), sinch * sinch / P(2));
+  for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a.v[i], b.v[i]);
 }
 
 template <>
