@@ -1,6 +1,6 @@
 """tse3gnc: guidance, navigation and control of a rigid spacecraft on SE(3)/TSE(3) near small bodies.
 
-Conventions (DESIGN.md section 2): SI units; rotation first in every tangent vector, twist and wrench
+Conventions (docs/design.md section 2): SI units; rotation first in every tangent vector, twist and wrench
 ([Theta; rho], [omega; v], [M; F]); R maps spacecraft-frame components to the inertial frame N.
 
     from tse3gnc import Scenario, run
@@ -26,8 +26,8 @@ __version__ = "0.1.0"
 
 
 def montecarlo(*args: Any, **kwargs: Any) -> dict[str, Any]:
-    """A Monte Carlo campaign on Dask (see tse3gnc.montecarlo.montecarlo); imported on first use."""
-    from .montecarlo import montecarlo as _mc
+    """A Monte Carlo campaign on Dask (see tse3gnc.campaign.montecarlo); imported on first use."""
+    from .campaign import montecarlo as _mc
 
     return _mc(*args, **kwargs)
 

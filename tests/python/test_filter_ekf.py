@@ -12,37 +12,8 @@ import pytest
 from scipy.linalg import expm, logm
 from scipy.spatial.transform import Rotation
 
-from filter_helpers import build
-
-from tse3gnc import dynamics, filter, gravity, lie
-
-MU = 5.2
-SPIN = 2 * np.pi / (4.296 * 3600)
-
-
-def bennu():
-    return gravity.Degree2(MU, -0.0279809, 0.0051688, 282.5)
-
-
-def body():
-    return dynamics.RigidBody(60.0, np.array([4.97, 6.16, 8.37]))
-
-
-def x0():
-    R = Rotation.from_rotvec(np.radians([-30.0, -25.0, 18.0])).as_matrix()
-    r = np.array([1600.0, -1300.0, -1000.0])
-    v = R.T @ (np.sqrt(MU / np.linalg.norm(r)) * np.array([0.3, 1.0, 0.1]))
-    w = np.radians([115.0, 60.0, 96.0])
-    return (R, r, w, v)
-
-
-def variances(s_th, s_r, s_w, s_v):
-    return np.repeat(np.array([s_th, s_r, s_w, s_v]) ** 2, 3)
-
-
-Q = variances(1e-3, 0.1, 1e-3, 1e-2)
-RN = variances(0.02, 5.0, 0.01, 0.05)
-P0 = variances(0.05, 20.0, 0.02, 0.1)
+from filter_helpers import P0, RN, SPIN, Q, bennu, body, build, variances, x0
+from tse3gnc import dynamics, filter, lie
 
 
 def args(**kw):
@@ -81,7 +52,12 @@ def lift(xh, x):
 def test_same_interface_and_propagation_as_ukf():
     e = build(filter.Ekf, **args())
     u = build(filter.Ukf, **args())
-    assert (e.measurement, e.method, e.substeps, e.gate) == (u.measurement, u.method, u.substeps, u.gate)
+    assert (e.model.measurement, e.model.method, e.model.substeps, e.gate) == (
+        u.model.measurement,
+        u.model.method,
+        u.model.substeps,
+        u.gate,
+    )
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(5):
         assert e.predict(wrench, 0.1) == u.predict(wrench, 0.1) == "ok"
@@ -230,7 +206,12 @@ def test_iekf_interface_state_and_propagation_match_the_ekf():
     T0 = ekf_to_invariant(x0()[3])
     e = build(filter.Ekf, **args())
     i = build(filter.Iekf, **args(P0=T0 @ np.diag(P0) @ T0.T))
-    assert (i.measurement, i.method, i.substeps, i.gate) == (e.measurement, e.method, e.substeps, e.gate)
+    assert (i.model.measurement, i.model.method, i.model.substeps, i.gate) == (
+        e.model.measurement,
+        e.model.method,
+        e.model.substeps,
+        e.gate,
+    )
     wrench = np.array([0.01, -0.02, 0.03, 0.5, -0.2, 0.1])
     for _ in range(3):
         assert i.predict(wrench, 0.1) == e.predict(wrench, 0.1) == "ok"

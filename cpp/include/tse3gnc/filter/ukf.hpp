@@ -32,7 +32,7 @@ struct noise_is_retraction : std::false_type {};
 template <class M>
 struct noise_is_retraction<M, std::enable_if_t<M::noise_is_retraction>> : std::bool_constant<M::N == M::Q> {};
 
-/// Weights of one sigma set of dimension n and spread alpha (Eq. 34; DESIGN 6).
+/// Weights of one sigma set of dimension n and spread alpha (Eq. 34; docs/design.md section 6).
 template <class S>
 struct SigmaWeights {
   S lambda{}, sqrt_n_lambda{}, wj{}, wm0{}, wc0{};

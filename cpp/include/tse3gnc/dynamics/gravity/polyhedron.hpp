@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -25,6 +24,7 @@
 
 #include "tse3gnc/dynamics/gravity/field.hpp"
 #include "tse3gnc/dynamics/gravity/mesh.hpp"
+#include "tse3gnc/invalid_argument.hpp"
 
 // GCC 12 flags Eigen's AVX-512 reductions and sqrt (built on _mm512_undefined_pd) as uninitialized under
 // -march=native: a known false positive, silenced for this header only.
@@ -75,7 +75,7 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   /// Field of the mesh with total GM = mu (density mu/(G volume)).
   static Polyhedron from_mu(const TriMesh& mesh, S mu) {
     if (!(std::isfinite(static_cast<double>(mu)) && mu > S(0)))
-      throw std::invalid_argument("mu must be a finite number > 0");
+      raise_invalid_argument("mu must be a finite number > 0");
     Polyhedron p(mesh);
     p.G_rho_ = mu / S(p.volume_);
     return p;
@@ -83,9 +83,9 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
   /// Field of the mesh with density rho [kg/m^3] (G in SI unless given).
   static Polyhedron from_density(const TriMesh& mesh, S density, S G = S(G_SI)) {
     if (!(std::isfinite(static_cast<double>(density)) && density > S(0)))
-      throw std::invalid_argument("density must be a finite number > 0");
+      raise_invalid_argument("density must be a finite number > 0");
     if (!(std::isfinite(static_cast<double>(G)) && G > S(0)))
-      throw std::invalid_argument("G must be a finite number > 0");
+      raise_invalid_argument("G must be a finite number > 0");
     Polyhedron p(mesh);
     p.G_rho_ = G * density;
     return p;
@@ -158,10 +158,15 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     }
   }
 
-  /// grad_x tr((H - H_pm) J) for a symmetric J (field.hpp), from H = G rho (sum_e E_e L_e - sum_f F_f
-  /// omega_f): grad L_e = 2 e (u_i + u_j)/(s^2 - e^2), u the unit vectors from x to the edge ends, s = r_i +
-  /// r_j; grad omega_f = sum over the face's edges (p, q) of (r_p x r_q)(r_p + r_q)/(r_p r_q (r_p r_q +
-  /// r_p.r_q)), r = corner - x (the field of a unit current around the face); minus the point-mass part.
+  // clang-format off
+  /// grad_x tr((H - H_pm) J) for a symmetric J (field.hpp), minus the point-mass part, from
+  ///   H = G rho (sum_e E_e L_e - sum_f F_f omega_f):
+  ///   grad L_e     = 2 e (u_i + u_j) / (s^2 - e^2),
+  ///                  u the unit vectors from x to the edge ends, s = r_i + r_j;
+  ///   grad omega_f = sum over the face's edges (p, q) of
+  ///                  (r_p x r_q)(r_p + r_q) / (r_p r_q (r_p r_q + r_p.r_q)),
+  ///                  r = corner - x (the field of a unit current around the face).
+  // clang-format on
   Vec3<S> coupling_gradient(const Vec3<S>& x, const Mat3<S>& J) const noexcept {
     const Data& D = *d_;
     Block gx = Block::Zero(), gy = gx, gz = gx;
