@@ -99,10 +99,10 @@ namespace detail {
 /// S, every step's v_N = R v, v = R^T v_N scales the velocity by R R^T != I: a systematic momentum drift.
 template <class S>
 inline Mat3<S> polish_rotation(const Mat3<S>& R) noexcept {
-  Mat3<S> E = R.transpose() * R;
+  Mat3<S> E = fixed_order::tmul33(R, R);  // fixed order: the batched lanes equal it (simd/fixed_order.hpp)
   E = -E;
   E.diagonal().array() += S(3);
-  return R * E / S(2);
+  return fixed_order::mul33(R, E) / S(2);
 }
 
 /// cos and sin of the body's rotation angle at t and at t + h; the second from the first by the small

@@ -13,6 +13,7 @@
 #include "tse3gnc/dynamics/rigid_body.hpp"
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/lie/se3.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::dynamics {
 
@@ -57,14 +58,16 @@ inline Status rkmk4_step(const RigidBody<S>& body, const Field& f, detail::nd<S>
     if (!detail::wrench_cs(f, body, cs, ss, Rs, rs, w)) return false;
     w += u_c;
     const Vec3<S> om = Vs.template head<3>(), v = Vs.template tail<3>();
-    out.template head<3>() = Jinv * ((body.J * om).cross(om) + w.template head<3>());
+    // The products in a fixed order, as the batched lanes perform them (simd/fixed_order.hpp).
+    out.template head<3>() =
+        fixed_order::mul(Jinv, fixed_order::mul(body.J, om).cross(om) + w.template head<3>());
     out.template tail<3>() = v.cross(om) + im * w.template tail<3>();
     return true;
   };
   auto pose_at = [&](const Vec6<S>& xi, Mat3<S>& Rs, Vec3<S>& rs) noexcept {
     const se3::Pose<S> e = se3::exp<S>(xi);
-    Rs = x.R * e.R;
-    rs = x.r + x.R * e.t;
+    Rs = fixed_order::mul33(x.R, e.R);
+    rs = x.r + fixed_order::mul(x.R, e.t);
   };
 
   Mat3<S> Rs;

@@ -23,6 +23,7 @@
 #include "tse3gnc/conventions.hpp"
 #include "tse3gnc/dynamics/gravity/field.hpp"
 #include "tse3gnc/dynamics/state.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::dynamics {
 
@@ -73,23 +74,25 @@ inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const de
   f.evaluate(r_B, nullptr, &a, &H);
   const S mu = f.mu();
   const S m = body.mass;
-  const Mat3<S> J_B = R_SB * body.J * R_SB.transpose();
-  const S r2 = r_B.squaredNorm();
+  // The products in a fixed order, as the batched lanes perform them (simd/fixed_order.hpp).
+  namespace fo = fixed_order;
+  const Mat3<S> J_B = fo::mul33t(fo::mul33(R_SB, body.J), R_SB);
+  const S r2 = fo::squared_norm(r_B);
   const S ir2 = S(1) / r2;
   const S ir3 = ir2 / sqrt(r2);
-  const Vec3<S> Jx = J_B * r_B;
+  const Vec3<S> Jx = fo::mul(J_B, r_B);
   // Corrected Eq. 18 (exact second-order force of a point mass) plus the non-central acceleration.
-  const S k = (3 * ir2 / m) * (body.J.trace() - 5 * r_B.dot(Jx) * ir2) / 2;
+  const S k = (3 * ir2 / m) * (fo::trace(body.J) - 5 * fo::dot(r_B, Jx) * ir2) / 2;
   Vec3<S> F_B = (-m * mu * ir3) * ((1 + k) * r_B + (3 * ir2 / m) * Jx) + m * (a + mu * ir3 * r_B);
   if constexpr (detail::has_coupling<Field, S>::value) F_B -= f.coupling_gradient(r_B, J_B) / 2;
   Vec6<S> w;
   // M_S = R^T axial2(J_B H): the axial vector of an antisymmetric part transforms as a vector. Only the six
   // off-diagonal entries of J_B H are needed: row i of J_B (= column i, symmetric) times column j of H.
-  const Vec3<S> ax(J_B.col(2).dot(H.col(1)) - J_B.col(1).dot(H.col(2)),
-                   J_B.col(0).dot(H.col(2)) - J_B.col(2).dot(H.col(0)),
-                   J_B.col(1).dot(H.col(0)) - J_B.col(0).dot(H.col(1)));
-  w.template head<3>() = R_SB.transpose() * ax;
-  w.template tail<3>() = R_SB.transpose() * F_B;
+  const Vec3<S> ax(fo::dot(J_B.col(2), H.col(1)) - fo::dot(J_B.col(1), H.col(2)),
+                   fo::dot(J_B.col(0), H.col(2)) - fo::dot(J_B.col(2), H.col(0)),
+                   fo::dot(J_B.col(1), H.col(0)) - fo::dot(J_B.col(0), H.col(1)));
+  w.template head<3>() = fo::tmul(R_SB, ax);
+  w.template tail<3>() = fo::tmul(R_SB, F_B);
   return w;
 }
 

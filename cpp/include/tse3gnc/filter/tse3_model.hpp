@@ -15,6 +15,7 @@
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/filter/measurement.hpp"
 #include "tse3gnc/lie/se3.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::filter {
 
@@ -23,8 +24,8 @@ template <class S>
 inline State<S> tse3_retract(const State<S>& x, const Vec12<S>& xi) noexcept {
   const se3::Pose<S> d = se3::exp<S>(Vec6<S>(xi.template head<6>()));
   State<S> y;
-  y.R = x.R * d.R;
-  y.r = x.r + x.R * d.t;
+  y.R = fixed_order::mul33(x.R, d.R);  // in a fixed order: the batched lanes equal it (fixed_order.hpp)
+  y.r = x.r + fixed_order::mul(x.R, d.t);
   y.omega = x.omega + xi.template segment<3>(6);
   y.v = x.v + xi.template segment<3>(9);
   return y;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "tse3gnc/lie/so3.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::se3 {
 
@@ -61,7 +62,7 @@ template <class S>
 inline Pose<S> exp(const Vec6<S>& xi) noexcept {
   const Vec3<S> th = xi.template head<3>();
   const Vec3<S> rho = xi.template tail<3>();
-  const S t2 = th.squaredNorm();
+  const S t2 = fixed_order::squared_norm(th);  // one order for every scalar (simd/fixed_order.hpp)
   S a, b;
   lie_detail::sinc_cosc(t2, a, b);
   const S c = lie_detail::coeff_c1(t2, a);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "tse3gnc/dynamics/gravity/field.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::gravity {
 
@@ -37,7 +38,9 @@ struct Degree2 : FieldBase<Degree2<S>, S> {
   S c22() const noexcept { return c22_; }
   S r_ref() const noexcept { return r_ref_; }
   /// The series is only valid outside the reference (Brillouin) sphere.
-  bool inside(const Vec3<S>& x_B) const noexcept { return !(x_B.squaredNorm() >= r_ref_ * r_ref_); }
+  bool inside(const Vec3<S>& x_B) const noexcept {
+    return !(fixed_order::squared_norm(x_B) >= r_ref_ * r_ref_);
+  }
   bool valid() const noexcept {
     return std::isfinite(mu_) && mu_ > S(0) && std::isfinite(c20_) && std::isfinite(c22_) &&
            std::isfinite(r_ref_) && r_ref_ > S(0);
@@ -45,13 +48,14 @@ struct Degree2 : FieldBase<Degree2<S>, S> {
 
   void evaluate(const Vec3<S>& x, S* U, Vec3<S>* a, Mat3<S>* H) const noexcept {
     using std::sqrt;
-    const S r2 = x.squaredNorm();
+    // Sums in a fixed order, as the batched lanes perform them (simd/fixed_order.hpp).
+    const S r2 = fixed_order::squared_norm(x);
     const S ir2 = S(1) / r2;
     const S ir = sqrt(ir2);
     const S ir3 = ir * ir2;
     const S ir5 = ir3 * ir2;
     const Vec3<S> Qx = q_.cwiseProduct(x);
-    const S q = x.dot(Qx);
+    const S q = fixed_order::dot(x, Qx);
     const S mq5 = mu_ * q * ir5;  // non-central potential mu q / r^5
     if (U) *U = mu_ * ir + mq5;
     if (a) *a = (2 * mu_ * ir5) * Qx - (mu_ * ir3 + 5 * mq5 * ir2) * x;
@@ -69,19 +73,20 @@ struct Degree2 : FieldBase<Degree2<S>, S> {
   /// grad_x tr(H_nc(x) J) for symmetric J (third derivative of the non-central part, contracted with J).
   Vec3<S> coupling_gradient(const Vec3<S>& x, const Mat3<S>& J) const noexcept {
     using std::sqrt;
-    const S r2 = x.squaredNorm();
+    namespace fo = fixed_order;
+    const S r2 = fo::squared_norm(x);
     const S ir2 = S(1) / r2;
     const S ir7 = ir2 * ir2 * ir2 / sqrt(r2);
     const S ir9 = ir7 * ir2;
     const Vec3<S> Qx = q_.cwiseProduct(x);
-    const Vec3<S> Jx = J * x;
-    const S q = x.dot(Qx);
-    const S trJ = J.trace();
-    const S trQJ = q_.dot(J.diagonal());
-    const S xJQx = Jx.dot(Qx);
-    const S xJx = x.dot(Jx);
+    const Vec3<S> Jx = fo::mul(J, x);
+    const S q = fo::dot(x, Qx);
+    const S trJ = fo::trace(J);
+    const S trQJ = fo::dot(q_, J.diagonal());
+    const S xJQx = fo::dot(Jx, Qx);
+    const S xJx = fo::dot(x, Jx);
     const Vec3<S> QJx = q_.cwiseProduct(Jx);
-    const Vec3<S> JQx = J * Qx;
+    const Vec3<S> JQx = fo::mul(J, Qx);
     Vec3<S> g = (-10 * trQJ * ir7 + 140 * xJQx * ir9 + 35 * q * trJ * ir9 - 315 * q * xJx * ir9 * ir2) * x;
     g += (-20 * ir7) * (QJx + JQx) + (-10 * trJ * ir7 + 70 * xJx * ir9) * Qx + (70 * q * ir9) * Jx;
     return mu_ * g;
