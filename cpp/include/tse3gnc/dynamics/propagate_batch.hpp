@@ -113,6 +113,7 @@ inline void scatter(const State<simd::Pack<W>>& p, State<double> (&x)[W]) noexce
 
 /// As propagate() (RKMK4, `substeps` equal steps, u_c held) for W states packed in x; the status is ok only
 /// if every lane succeeded, and on failure x is unchanged.
+// (Not [[gnu::flatten]]: inlining the whole step made it 1.5x slower with GCC 12, measured.)
 template <int W, class Field>
 inline Status propagate_batch(const BatchDynamics<W, Field>& d, double spin_rate, double t,
                               const Vec6<double>& u_c, double dt, int substeps,

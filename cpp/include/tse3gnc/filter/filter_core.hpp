@@ -183,8 +183,10 @@ class FilterCore {
         ++res.gated_groups;
         continue;
       }
-      // K = P_xz P_zz^-1 by a Cholesky solve (P_zz K^T = P_xz^T).
-      const MatNG K = lzz.solve(in.Pxz.transpose()).transpose();
+      // K = P_xz P_zz^-1 by the Cholesky factor P_zz = L L^T: W = L^-1 P_xz^T, K^T = L^-T W (the two
+      // triangular solves of lzz.solve), and K P_zz K^T = W^T W (no product with P_zz).
+      const Eigen::Matrix<S, G, N> W = lzz.matrixL().solve(in.Pxz.transpose());
+      const MatNG K = lzz.matrixU().solve(W).transpose();
       const State xn = model_.retract(x, K * in.r);
       MatN Pn;
       if constexpr (Derived::joseph) {
@@ -193,7 +195,8 @@ class FilterCore {
         Pn = IKH * P * IKH.transpose();
         Pn.noalias() += K * in.Rz * K.transpose();
       } else {
-        Pn = P - K * in.Pzz * K.transpose();
+        Pn = P;
+        Pn.noalias() -= W.transpose() * W;
       }
       if (!Pn.allFinite() || !detail::state_finite(xn)) {
         res.status = Status::rejected;

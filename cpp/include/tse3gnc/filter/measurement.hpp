@@ -20,6 +20,7 @@
 #include "tse3gnc/dynamics/state.hpp"
 #include "tse3gnc/lie/se3.hpp"
 #include "tse3gnc/lie/so3.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::filter {
 
@@ -69,7 +70,8 @@ inline Vec12<S> residual(Measurement kind, const Vec12<S>& z_meas, const Vec12<S
   Vec12<S> y = z_meas - z_pred;
   if (kind == Measurement::pose) {
     const Vec3<S> tm = z_meas.template head<3>(), tp = z_pred.template head<3>();
-    y.template head<3>() = so3::log<S>(Mat3<S>(so3::exp<S>(tp).transpose() * so3::exp<S>(tm)));
+    // R_p^T R_m in a fixed order: the batched update sigma points equal it (simd/fixed_order.hpp).
+    y.template head<3>() = so3::log<S>(fixed_order::tmul33(so3::exp<S>(tp), so3::exp<S>(tm)));
   } else {
     const Vec6<S> xm = z_meas.template head<6>(), xp = z_pred.template head<6>();
     y.template head<6>() = se3::log<S>(se3::exp<S>(xp).inverse() * se3::exp<S>(xm));

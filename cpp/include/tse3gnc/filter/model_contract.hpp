@@ -12,6 +12,12 @@
 //                      Scalar t, Scalar dt, Status& s) const;              f(x, u, w) over dt from t
 //   Vec<M>   predict_measurement(const State& x) const;                    h(x)
 //   Vec<M>   residual(const Vec<M>& z_meas, const Vec<M>& z_pred) const;   z_meas (-) z_pred
+// and, optionally, for the UKF (detected; a model without them takes the scalar loops):
+//   Status   propagate_points(const State& x, const Vec<N>* xi, int count, const Input& u, Scalar t,
+//                             Scalar dt, State* y) const;   y_k = f(phi(x, xi_k), u, 0), k < count
+//   void     measurement_deviations(const State& x, const Vec<N>* xi, int count, const Vec<M>& z0,
+//                                   Vec<M>* y) const;       y_k = residual(h(phi(x, xi_k)), z0)
+//            (both may work in SIMD batches, lane for lane the scalar operations: tse3_model.hpp)
 // and, for the linearized filters (Ekf, Iekf), two functions found by argument-dependent lookup:
 //   Status   ekf_transition(const Model&, const State& x, const State& x_pred, const Input& u,
 //                           Scalar t, Scalar dt, Mat<N,N>& F, Mat<N,Q>& G);
@@ -80,6 +86,20 @@ TSE3GNC_DETECT(has_ekf_transition,
                               std::declval<Eigen::Matrix<typename T::Scalar, T::N, T::Q>&>()))
 TSE3GNC_DETECT(has_ekf_measurement_jacobian,
                ekf_measurement_jacobian(std::declval<const T&>(), std::declval<const typename T::State&>()))
+
+// The UKF's optional hooks (ukf.hpp).
+TSE3GNC_DETECT(has_propagate_points,
+               std::declval<const T&>().propagate_points(
+                   std::declval<const typename T::State&>(),
+                   std::declval<const Eigen::Matrix<typename T::Scalar, T::N, 1>*>(), 0,
+                   std::declval<const typename T::Input&>(), std::declval<typename T::Scalar>(),
+                   std::declval<typename T::Scalar>(), std::declval<typename T::State*>()))
+TSE3GNC_DETECT(has_measurement_deviations,
+               std::declval<const T&>().measurement_deviations(
+                   std::declval<const typename T::State&>(),
+                   std::declval<const Eigen::Matrix<typename T::Scalar, T::N, 1>*>(), 0,
+                   std::declval<const Eigen::Matrix<typename T::Scalar, T::M, 1>&>(),
+                   std::declval<Eigen::Matrix<typename T::Scalar, T::M, 1>*>()))
 
 /// The process model's contract; every filter checks it (Ukf, Ekf, Iekf through FilterCore).
 template <class T>

@@ -114,6 +114,33 @@ struct Tse3Model {
     return Status::ok;
   }
 
+  /// Optional hook (ukf.hpp): y_k = residual(h(phi(x, xi_k)), z0) for k < count, the deviations of the
+  /// UKF's update sigma points from the predicted measurement z0 = h(x) (the model's own measurement). For
+  /// the pose measurement without bias they are formed simd::kLanes at a time through the same templates
+  /// (lane for lane the scalar operations); otherwise, or with `batched = false`, one at a time.
+  void measurement_deviations(const State& x, const Vec12<S>* xi, int count, const Vec12<S>& z0,
+                              Vec12<S>* y) const noexcept {
+    constexpr int W = simd::kLanes;
+    if constexpr (std::is_same_v<S, double>) {
+      if (batched && measurement == Measurement::pose && bias.isZero(S(0))) {
+        using P = simd::Pack<W>;
+        const tse3gnc::State<P> xb{x.R.template cast<P>(), x.r.template cast<P>(), x.omega.template cast<P>(),
+                                   x.v.template cast<P>()};
+        const Vec12<P> z0b = z0.template cast<P>();
+        for (int k0 = 0; k0 < count; k0 += W) {
+          Vec12<P> xib;
+          for (int i = 0; i < W; ++i)
+            simd::set_lane(xib, i, k0 + i < count ? xi[k0 + i] : Vec12<S>::Zero().eval());
+          const Vec12<P> yb =
+              filter::residual<P>(measurement, measure<P>(measurement, tse3_retract<P>(xb, xib)), z0b);
+          for (int i = 0; i < W && k0 + i < count; ++i) y[k0 + i] = simd::lane(yb, i);
+        }
+        return;
+      }
+    }
+    for (int k = 0; k < count; ++k) y[k] = residual(predict_measurement(retract(x, xi[k])), z0);
+  }
+
   Vec12<S> predict_measurement(const State& x) const noexcept {
     const Vec12<S> z = measure<S>(measurement, x);
     return bias.isZero(S(0)) ? z : compose<S>(measurement, z, bias);

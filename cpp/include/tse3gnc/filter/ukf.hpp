@@ -52,21 +52,6 @@ struct SigmaWeights {
   S mean_term(int n) const noexcept { return wc0 + 2 * S(n) * wj - 2; }
 };
 
-namespace detail {
-/// Optional model hook: `Status propagate_points(const State& x, const VecN* xi, int count, const Input& u,
-/// S t, S dt, State* y) const` gives y_k = f(phi(x, xi_k), u, 0) for k < count, as the scalar calls would
-/// (a model may propagate them in SIMD batches; tse3_model.hpp).
-template <class M, class = void>
-struct has_propagate_points : std::false_type {};
-template <class M>
-struct has_propagate_points<M, std::void_t<decltype(std::declval<const M&>().propagate_points(
-                                   std::declval<const typename M::State&>(),
-                                   std::declval<const Eigen::Matrix<typename M::Scalar, M::N, 1>*>(), 0,
-                                   std::declval<const typename M::Input&>(), typename M::Scalar(),
-                                   typename M::Scalar(), std::declval<typename M::State*>()))>>
-    : std::true_type {};
-}  // namespace detail
-
 template <class Model>
 class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scalar>> {
   using Core = FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scalar>>;
@@ -128,7 +113,7 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
       xi[2 * j] = (S(-1) * wd_.sqrt_n_lambda) * L.col(j);
       xi[2 * j + 1] = (S(1) * wd_.sqrt_n_lambda) * L.col(j);
     }
-    if constexpr (detail::has_propagate_points<Model>::value) {
+    if constexpr (contract::has_propagate_points<Model>::value) {
       // The model propagates them all at once (batched, tse3_model.hpp): f(phi(x, xi_k), u, 0).
       if (model_.propagate_points(x_, xi, 2 * N, u, t_, dt, xs) != Status::ok) return Status::rejected;
     } else {
@@ -137,15 +122,13 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
         if (st != Status::ok) return Status::rejected;
       }
     }
-    VecN sum = VecN::Zero();
-    MatN outer = MatN::Zero();
-    for (int k = 0; k < 2 * N; ++k) {
-      const VecN e = model_.lift(x_pred, xs[k]);
-      sum += e;
-      outer.noalias() += e * e.transpose();
-    }
-    VecN mean = wd_.wj * sum;
-    MatN P1 = wd_.wj * outer + wd_.mean_term(N) * (mean * mean.transpose());
+    // Their deviations as the columns of E: the sums of Eq. 44 are E 1 and E E^T (one fixed-size product).
+    Eigen::Matrix<S, N, 2 * N> E;
+    for (int k = 0; k < 2 * N; ++k) E.col(k) = model_.lift(x_pred, xs[k]);
+    VecN mean = wd_.wj * E.rowwise().sum();
+    MatN P1;
+    P1.noalias() = E * E.transpose();
+    P1 = wd_.wj * P1 + wd_.mean_term(N) * (mean * mean.transpose());
 
     // Noise sigma points through f(x_hat, u, w_j), the state unperturbed (Eq. 40 corrected; 42, 45).
     Pn = P1;
@@ -182,18 +165,34 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
     MatN L;
     if (!factor(P, L)) return false;
     const VecG z0 = meas.predict(model_, x, g);
-    VecG ysum = VecG::Zero();
-    Eigen::Matrix<S, G, G> Pyy = Eigen::Matrix<S, G, G>::Zero();
-    Eigen::Matrix<S, N, G> Pxy = Eigen::Matrix<S, N, G>::Zero();
+    // The 2N points in the order j = 0, 1, ..., each with the sign -, + (as the prediction's).
+    VecN xi[2 * N];
+    VecG y[2 * N];
     for (int j = 0; j < N; ++j) {
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const VecN xi = (S(sgn) * wu_.sqrt_n_lambda) * L.col(j);
-        const VecG y = meas.residual(model_, meas.predict(model_, model_.retract(x, xi), g), z0, g);
-        ysum += y;
-        Pyy.noalias() += y * y.transpose();
-        Pxy.noalias() += xi * y.transpose();
-      }
+      xi[2 * j] = (S(-1) * wu_.sqrt_n_lambda) * L.col(j);
+      xi[2 * j + 1] = (S(1) * wu_.sqrt_n_lambda) * L.col(j);
     }
+    if constexpr (std::is_same_v<Meas, ModelMeasurement<Model>> &&
+                  contract::has_measurement_deviations<Model>::value) {
+      // The model's own measurement: the model forms the deviations at once (batched, tse3_model.hpp).
+      (void)g;
+      model_.measurement_deviations(x, xi, 2 * N, z0, y);
+    } else {
+      for (int k = 0; k < 2 * N; ++k)
+        y[k] = meas.residual(model_, meas.predict(model_, model_.retract(x, xi[k]), g), z0, g);
+    }
+    // The sums of Eq. 47-48 as fixed-size products of the columns X (xi_k) and Y (y_k).
+    Eigen::Matrix<S, N, 2 * N> X;
+    Eigen::Matrix<S, G, 2 * N> Y;
+    for (int k = 0; k < 2 * N; ++k) {
+      X.col(k) = xi[k];
+      Y.col(k) = y[k];
+    }
+    const VecG ysum = Y.rowwise().sum();
+    Eigen::Matrix<S, G, G> Pyy;
+    Eigen::Matrix<S, N, G> Pxy;
+    Pyy.noalias() = Y * Y.transpose();
+    Pxy.noalias() = X * Y.transpose();
     const VecG ybar = wu_.wj * ysum;  // z_hat = z0 (+) ybar: w_m0 on the centre (Eq. 47 corrected)
     in.Pzz = wu_.wj * Pyy + wu_.mean_term(N) * (ybar * ybar.transpose()) + meas.noise(model_, z0, g);
     // sum_j xi_j = 0, so sum_j w_j xi_j (y_j - ybar)^T = w_j sum_j xi_j y_j^T.

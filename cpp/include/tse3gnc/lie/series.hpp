@@ -69,11 +69,70 @@ inline constexpr long double kDinv[12] = {
     (236364091.0L / 2730.0L) / factorial(24),
 };
 
+// sin and cos in double without a library call, from operations a SIMD pack performs lane by lane too
+// (simd/pack.hpp), so that the batched sigma points give the scalar results exactly: x = k pi/2 + y with
+// k = round(2x/pi) (exact for |x| <= kSinCosMax) and y by the two-term Cody-Waite reduction of FreeBSD
+// msun's e_rem_pio2.c, then msun's kernels k_sin.c and k_cos.c on |y| <= pi/4 (error below 1 ulp) and the
+// quadrant. Beyond kSinCosMax (and for NaN or Inf) the library's sin and cos.
+inline constexpr double kSinCosMax = 65536.0;  // k < 2^17: k pio2_1 (33 bits) is exact
+inline constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+inline constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
+inline constexpr double kPio2_1t = 6.07710050650619224932e-11;  // pi/2 - kPio2_1
+inline constexpr double kRoundMagic = 6755399441055744.0;       // 1.5 2^52: x + m - m rounds to an integer
+
+/// y = x - k pi/2 with k = round(2x/pi), for |x| <= kSinCosMax (any scalar with + - *).
+template <class S>
+inline S reduce_pio2(S x, S& k) noexcept {
+  k = (x * S(kTwoOverPi) + S(kRoundMagic)) - S(kRoundMagic);
+  return (x - k * S(kPio2_1)) - k * S(kPio2_1t);
+}
+
+/// sin y and cos y for |y| <= pi/4 (msun k_sin.c and k_cos.c, without the tail y of the reduction).
+template <class S>
+inline void sin_cos_kernel(S y, S& s, S& c) noexcept {
+  const S z = y * y, w = z * z;
+  const S rs = (S(8.33333333332248946124e-03) +
+                z * (S(-1.98412698298579493134e-04) + z * S(2.75573137070700676789e-06))) +
+               z * w * (S(-2.50507602534068634195e-08) + z * S(1.58969099521155010221e-10));
+  s = y + (z * y) * (S(-1.66666666666666324348e-01) + z * rs);
+  const S rc = z * (S(4.16666666666666019037e-02) +
+                    z * (S(-1.38888888888741095749e-03) + z * S(2.48015872894767294178e-05))) +
+               w * w *
+                   (S(-2.75573143513906633035e-07) +
+                    z * (S(2.08757232129817482790e-09) + z * S(-1.13596475577881948265e-11)));
+  const S hz = S(0.5) * z, wc = S(1) - hz;
+  c = wc + (((S(1) - wc) - hz) + z * rc);
+}
+
+/// (s, c) = (sin x, cos x) from the reduced (sin y, cos y) and the quadrant q = k mod 4.
+template <class S>
+inline void sin_cos_quadrant(int q, S sy, S cy, S& s, S& c) noexcept {
+  s = q == 0 ? sy : (q == 1 ? cy : (q == 2 ? -sy : -cy));
+  c = q == 0 ? cy : (q == 1 ? -sy : (q == 2 ? -cy : sy));
+}
+
+/// sin x and cos x (the library's for other scalars than double; see above).
+template <class S>
+inline void sin_cos(S x, S& s, S& c) noexcept {
+  using std::cos;
+  using std::sin;
+  if constexpr (std::is_same_v<S, double>) {
+    if (std::abs(x) <= kSinCosMax) {
+      double k;
+      const double y = reduce_pio2(x, k);
+      double sy, cy;
+      sin_cos_kernel(y, sy, cy);
+      sin_cos_quadrant(static_cast<int>(k) & 3, sy, cy, s, c);
+      return;
+    }
+  }
+  s = sin(x);
+  c = cos(x);
+}
+
 /// sin t / t and (1 - cos t)/t^2 from t^2 (no cancellation in the closed forms; series only near 0).
 template <class S>
 inline void sinc_cosc(S t2, S& a, S& b) noexcept {
-  using std::cos;
-  using std::sin;
   using std::sqrt;
   if (t2 < static_cast<S>(tol::series_switch<S>::exp * tol::series_switch<S>::exp)) {
     a = horner(t2, kSinc.c);
@@ -81,7 +140,8 @@ inline void sinc_cosc(S t2, S& a, S& b) noexcept {
   } else {
     const S t = sqrt(t2);
     const S h = t / 2;
-    const S sh = sin(h), ch = cos(h);
+    S sh, ch;
+    sin_cos(h, sh, ch);
     const S sinch = sh / h;
     a = sinch * ch;         // sin t / t = sin(h) cos(h) / h
     b = sinch * sinch / 2;  // (1 - cos t)/t^2 = 2 sin^2(h) / t^2

@@ -13,6 +13,7 @@
 
 #include "tse3gnc/conventions.hpp"
 #include "tse3gnc/lie/series.hpp"
+#include "tse3gnc/simd/fixed_order.hpp"
 
 namespace tse3gnc::so3 {
 
@@ -33,7 +34,7 @@ inline Vec3<S> vee(const Mat3<S>& K) noexcept {
 /// R = I + sin(t)/t K + (1 - cos t)/t^2 K^2, with K^2 = theta theta^T - t^2 I.
 template <class S>
 inline Mat3<S> exp(const Vec3<S>& theta) noexcept {
-  const S t2 = theta.squaredNorm();
+  const S t2 = fixed_order::squared_norm(theta);  // one order for every scalar (simd/fixed_order.hpp)
   S a, b;
   lie_detail::sinc_cosc(t2, a, b);
   Mat3<S> R = b * (theta * theta.transpose());

@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "tse3gnc/lie/series.hpp"
+#include "tse3gnc/lie/so3.hpp"
 
 namespace tse3gnc::simd {
 
@@ -171,7 +172,27 @@ namespace tse3gnc::lie_detail {
 template <>
 inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, simd::Pack<simd::kLanes>& a,
                                                 simd::Pack<simd::kLanes>& b) noexcept {
-  for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a.v[i], b.v[i]);
+  using P = simd::Pack<simd::kLanes>;
+  constexpr double lo = tol::series_switch<double>::exp * tol::series_switch<double>::exp;
+  constexpr double hi = 4 * kSinCosMax * kSinCosMax;  // h = t/2 <= kSinCosMax
+  bool closed = true;
+  for (int i = 0; i < simd::kLanes; ++i) closed = closed && !(t2.v[i] < lo) && t2.v[i] <= hi;
+  if (!closed) {  // a lane in the series range or beyond the reduction's: each lane as the scalar
+    for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a.v[i], b.v[i]);
+    return;
+  }
+  // The double closed form of sinc_cosc and sin_cos, across the lanes.
+  const P t = sqrt(t2);
+  const P h = t / 2;
+  P k;
+  const P y = reduce_pio2(h, k);
+  P sy, cy, sh, ch;
+  sin_cos_kernel(y, sy, cy);
+  for (int i = 0; i < simd::kLanes; ++i)
+    sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh.v[i], ch.v[i]);
+  const P sinch = sh / h;
+  a = sinch * ch;
+  b = sinch * sinch / 2;
 }
 
 template <>
@@ -183,3 +204,30 @@ inline simd::Pack<simd::kLanes> coeff_c1<simd::Pack<simd::kLanes>>(simd::Pack<si
 }
 
 }  // namespace tse3gnc::lie_detail
+
+// The SO(3) log's quaternion selection and small-angle branch, lane by lane (each lane calls the double
+// function, so every lane gives the scalar result exactly).
+namespace tse3gnc::so3::detail {
+template <>
+inline void log_parts<simd::Pack<simd::kLanes>, false>(const Mat3<simd::Pack<simd::kLanes>>& R,
+                                                       Vec3<simd::Pack<simd::kLanes>>& v,
+                                                       simd::Pack<simd::kLanes>& s,
+                                                       simd::Pack<simd::kLanes>& e) noexcept {
+  for (int i = 0; i < simd::kLanes; ++i) {
+    Vec3<double> vi;
+    log_parts<double, false>(simd::lane(R, i), vi, s.v[i], e.v[i]);
+    simd::set_lane(v, i, vi);
+  }
+}
+template <>
+inline void log_parts<simd::Pack<simd::kLanes>, true>(const Mat3<simd::Pack<simd::kLanes>>& R,
+                                                      Vec3<simd::Pack<simd::kLanes>>& v,
+                                                      simd::Pack<simd::kLanes>& s,
+                                                      simd::Pack<simd::kLanes>& e) noexcept {
+  for (int i = 0; i < simd::kLanes; ++i) {
+    Vec3<double> vi;
+    log_parts<double, true>(simd::lane(R, i), vi, s.v[i], e.v[i]);
+    simd::set_lane(v, i, vi);
+  }
+}
+}  // namespace tse3gnc::so3::detail
