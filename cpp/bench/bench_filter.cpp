@@ -140,13 +140,11 @@ void parts(const char* name, const Model& m0, Filter f, const std::vector<filter
   const State<double> xp = m.propagate(x, u, Vec12<double>::Zero(), 1.0, 0.1, st);
   rep("meancov", cpu_ns_per_call(
                      [&] {
-                       Vec12<double> sum = Vec12<double>::Zero();
-                       filter::Mat12<double> outer = filter::Mat12<double>::Zero();
-                       for (int k = 0; k < 2 * N; ++k) {
-                         const Vec12<double> e = m.lift(xp, xs[k]);
-                         sum += e;
-                         outer.noalias() += e * e.transpose();
-                       }
+                       Eigen::Matrix<double, N, 2 * N> E;  // as ukf.hpp: E 1 and E E^T
+                       for (int k = 0; k < 2 * N; ++k) E.col(k) = m.lift(xp, xs[k]);
+                       const Vec12<double> sum = E.rowwise().sum();
+                       filter::Mat12<double> outer;
+                       outer.noalias() = E * E.transpose();
                        bench::keep(outer(3, 4) + sum(2));
                      },
                      iters(2000), 5));

@@ -150,6 +150,50 @@ TEST(UkfBatch, RuntimeSelectedFieldIsBatchedToo) {
   EXPECT_FALSE(d.ok);
 }
 
+TEST(UkfBatch, SinCosWithinOneUlpAndLaneExact) {
+  // lie_detail::sin_cos against long double sin/cos (an independent reference), and sinc_cosc of a pack
+  // against the double function lane by lane, with lanes in the series range, the closed form and past
+  // the reduction's range mixed in one pack.
+  std::mt19937_64 rng(11);
+  double worst = 0;
+  for (double range : {0.1, 1.0, 10.0, 1000.0, 60000.0}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int i = 0; i < 20000; ++i) {
+      const double x = u(rng);
+      double s, c;
+      lie_detail::sin_cos(x, s, c);
+      const long double ls = std::sin(static_cast<long double>(x)),
+                        lc = std::cos(static_cast<long double>(x));
+      // In units of the spacing of doubles at the result (1 ulp).
+      worst = std::max(
+          {worst,
+           static_cast<double>(std::fabs(s - ls) /
+                               (std::nextafter(std::fabs(double(ls)), 1e300) - std::fabs(double(ls)))),
+           static_cast<double>(std::fabs(c - lc) /
+                               (std::nextafter(std::fabs(double(lc)), 1e300) - std::fabs(double(lc))))});
+    }
+  }
+  EXPECT_LE(worst, 1.0);
+  using P = simd::Pack<simd::kLanes>;
+  std::uniform_real_distribution<double> u(0, 1);
+  int differ = 0;
+  for (int i = 0; i < 4000; ++i) {
+    P t2;
+    for (int l = 0; l < simd::kLanes; ++l) {
+      const double r = u(rng);
+      t2.v[l] = i % 3 == 0 && r < 0.3 ? 1e-8 * r : (i % 7 == 0 && r > 0.9 ? 1e11 * r : 20 * r);
+    }
+    P a, b;
+    lie_detail::sinc_cosc<P>(t2, a, b);
+    for (int l = 0; l < simd::kLanes; ++l) {
+      double as, bs;
+      lie_detail::sinc_cosc<double>(t2.v[l], as, bs);
+      differ += !(as == a.v[l] && bs == b.v[l]);
+    }
+  }
+  EXPECT_EQ(differ, 0);
+}
+
 TEST(UkfBatch, NoHeapAllocation) {
   const Mat12<double> P0 = diag_var(0.05, 20, 0.02, 0.1), Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2),
                       Rn = diag_var(0.02, 5, 0.01, 0.05);
