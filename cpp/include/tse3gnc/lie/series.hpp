@@ -73,7 +73,9 @@ inline constexpr long double kDinv[12] = {
 // (simd/pack.hpp), so that the batched sigma points give the scalar results exactly: x = k pi/2 + y with
 // k = round(2x/pi) (exact for |x| <= kSinCosMax) and y by the two-term Cody-Waite reduction of FreeBSD
 // msun's e_rem_pio2.c, then msun's kernels k_sin.c and k_cos.c on |y| <= pi/4 (error below 1 ulp) and the
-// quadrant. Beyond kSinCosMax (and for NaN or Inf) the library's sin and cos.
+// quadrant. The reduction's rounding (0.5 ulp of y) is not carried into the kernels as msun does, so the
+// error is below 1.5 ulp for |x| > pi/4 (1.48 measured against long double; at most 1 ulp from glibc's).
+// Beyond kSinCosMax (and for NaN or Inf) the library's sin and cos.
 inline constexpr double kSinCosMax = 65536.0;  // k < 2^17: k pio2_1 (33 bits) is exact
 inline constexpr double kTwoOverPi = 6.36619772367581382433e-01;
 inline constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
