@@ -37,6 +37,11 @@ endif()
 # Warning flags for our own targets only (never pushed onto users of the INTERFACE target).
 add_library(tse3gnc_warnings INTERFACE)
 target_compile_options(tse3gnc_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
+# GCC 12's array-bounds / stringop checks report false positives inside Eigen's SSE packet loads of
+# fixed-size float vectors (test_float: a Vec3<float> comma-initialised into a Vec6, Release, no -march): they
+# stay warnings, not errors, so a GCC build of the suite never fails on them (clang keeps them all as errors).
+target_compile_options(tse3gnc_warnings INTERFACE
+    "$<$<CXX_COMPILER_ID:GNU>:-Wno-error=array-bounds;-Wno-error=stringop-overflow;-Wno-error=stringop-overread>")
 if(TSE3GNC_SANITIZE)
   # GCC 12 reports false maybe-uninitialized warnings under the sanitizers with Eigen's debug aliasing check
   # (check_for_aliasing(dst, src) sees the not-yet-constructed dst of `const Mat3 Rt = R.transpose()`).
@@ -191,7 +196,7 @@ endif()
 # intrinsics, array-bounds (and its stringop relatives) with AVX2 only on an AMD EPYC, reached from
 # control/tracking.hpp (issue 14). A build must not fail on the CPU it meets, so these warnings are off for
 # these targets (the same code builds with them as errors in the test suite). TSE3GNC_MARCH checks another
-# CPU's build on this one, e.g. -DTSE3GNC_MARCH=haswell or znver3.
+# CPU's build on this one, e.g. -DTSE3GNC_MARCH=haswell or znver3; x86-64 builds without wide vectors.
 set(TSE3GNC_MARCH native CACHE STRING "-march= of the benchmarks and of the module with TSE3GNC_NATIVE")
 set(TSE3GNC_MARCH_FLAGS -march=${TSE3GNC_MARCH} -Wno-maybe-uninitialized -Wno-uninitialized
     "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds;-Wno-stringop-overflow;-Wno-stringop-overread>")

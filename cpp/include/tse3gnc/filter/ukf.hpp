@@ -102,24 +102,33 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   Status predicted_covariance(const Input& u, S dt, const State& x_pred, MatN& Pn) const noexcept {
     Status st = Status::ok;
     const VecQ w0 = VecQ::Zero();
+    (void)w0;  // used by the scalar paths only
     // State sigma points: +-sqrt(n + lambda) columns of chol(P) (Eq. 38-39, 41, 44).
-    Eigen::LLT<MatN> llt(P_);
-    if (llt.info() != Eigen::Success) return Status::rejected;  // cannot happen: P is kept PD
-    const MatN L = llt.matrixL();
-    VecN sum = VecN::Zero();
-    MatN outer = MatN::Zero();
+    MatN L;
+    if (!factor(P_, L)) return Status::rejected;  // cannot happen: P is kept PD
+    // The 2N points in the order j = 0, 1, ..., each with the sign -, +.
+    VecN xi[2 * N];
+    State xs[2 * N];
     for (int j = 0; j < N; ++j) {
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const VecN xi = (S(sgn) * wd_.sqrt_n_lambda) * L.col(j);
-        const State xs = model_.propagate(model_.retract(x_, xi), u, w0, t_, dt, st);
+      xi[2 * j] = (S(-1) * wd_.sqrt_n_lambda) * L.col(j);
+      xi[2 * j + 1] = (S(1) * wd_.sqrt_n_lambda) * L.col(j);
+    }
+    if constexpr (contract::has_propagate_points<Model>::value) {
+      // The model propagates them all at once (batched, tse3_model.hpp): f(phi(x, xi_k), u, 0).
+      if (model_.propagate_points(x_, xi, 2 * N, u, t_, dt, xs) != Status::ok) return Status::rejected;
+    } else {
+      for (int k = 0; k < 2 * N; ++k) {
+        xs[k] = model_.propagate(model_.retract(x_, xi[k]), u, w0, t_, dt, st);
         if (st != Status::ok) return Status::rejected;
-        const VecN e = model_.lift(x_pred, xs);
-        sum += e;
-        outer.noalias() += e * e.transpose();
       }
     }
-    VecN mean = wd_.wj * sum;
-    MatN P1 = wd_.wj * outer + wd_.mean_term(N) * (mean * mean.transpose());
+    // Their deviations as the columns of E: the sums of Eq. 44 are E 1 and E E^T (one fixed-size product).
+    Eigen::Matrix<S, N, 2 * N> E;
+    for (int k = 0; k < 2 * N; ++k) E.col(k) = model_.lift(x_pred, xs[k]);
+    VecN mean = wd_.wj * E.rowwise().sum();
+    MatN P1;
+    P1.noalias() = E * E.transpose();
+    P1 = wd_.wj * P1 + wd_.mean_term(N) * (mean * mean.transpose());
 
     // Noise sigma points through f(x_hat, u, w_j), the state unperturbed (Eq. 40 corrected; 42, 45).
     Pn = P1;
@@ -153,27 +162,55 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
   bool innovation(const Meas& meas, const State& x, const MatN& P, const Eigen::Matrix<S, G, 1>& z, int g,
                   Innovation<S, N, G>& in) const noexcept {
     using VecG = Eigen::Matrix<S, G, 1>;
-    Eigen::LLT<MatN> llt(P);
-    if (llt.info() != Eigen::Success) return false;
-    const MatN L = llt.matrixL();
+    MatN L;
+    if (!factor(P, L)) return false;
     const VecG z0 = meas.predict(model_, x, g);
-    VecG ysum = VecG::Zero();
-    Eigen::Matrix<S, G, G> Pyy = Eigen::Matrix<S, G, G>::Zero();
-    Eigen::Matrix<S, N, G> Pxy = Eigen::Matrix<S, N, G>::Zero();
+    // The 2N points in the order j = 0, 1, ..., each with the sign -, + (as the prediction's).
+    VecN xi[2 * N];
+    VecG y[2 * N];
     for (int j = 0; j < N; ++j) {
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const VecN xi = (S(sgn) * wu_.sqrt_n_lambda) * L.col(j);
-        const VecG y = meas.residual(model_, meas.predict(model_, model_.retract(x, xi), g), z0, g);
-        ysum += y;
-        Pyy.noalias() += y * y.transpose();
-        Pxy.noalias() += xi * y.transpose();
-      }
+      xi[2 * j] = (S(-1) * wu_.sqrt_n_lambda) * L.col(j);
+      xi[2 * j + 1] = (S(1) * wu_.sqrt_n_lambda) * L.col(j);
     }
+    if constexpr (std::is_same_v<Meas, ModelMeasurement<Model>> &&
+                  contract::has_measurement_deviations<Model>::value) {
+      // The model's own measurement: the model forms the deviations at once (batched, tse3_model.hpp).
+      (void)g;
+      model_.measurement_deviations(x, xi, 2 * N, z0, y);
+    } else {
+      for (int k = 0; k < 2 * N; ++k)
+        y[k] = meas.residual(model_, meas.predict(model_, model_.retract(x, xi[k]), g), z0, g);
+    }
+    // The sums of Eq. 47-48 as fixed-size products of the columns X (xi_k) and Y (y_k).
+    Eigen::Matrix<S, N, 2 * N> X;
+    Eigen::Matrix<S, G, 2 * N> Y;
+    for (int k = 0; k < 2 * N; ++k) {
+      X.col(k) = xi[k];
+      Y.col(k) = y[k];
+    }
+    const VecG ysum = Y.rowwise().sum();
+    Eigen::Matrix<S, G, G> Pyy;
+    Eigen::Matrix<S, N, G> Pxy;
+    Pyy.noalias() = Y * Y.transpose();
+    Pxy.noalias() = X * Y.transpose();
     const VecG ybar = wu_.wj * ysum;  // z_hat = z0 (+) ybar: w_m0 on the centre (Eq. 47 corrected)
     in.Pzz = wu_.wj * Pyy + wu_.mean_term(N) * (ybar * ybar.transpose()) + meas.noise(model_, z0, g);
     // sum_j xi_j = 0, so sum_j w_j xi_j (y_j - ybar)^T = w_j sum_j xi_j y_j^T.
     in.Pxz = wu_.wj * Pxy;
     in.r = meas.residual(model_, z, z0, g) - ybar;
+    return true;
+  }
+
+  /// L = chol(P): the factor the last repair kept when P is P_ (filter_core.hpp), else a new Cholesky.
+  bool factor(const MatN& P, MatN& L) const noexcept {
+    const MatN* c = Core::cached_chol();
+    if (c != nullptr && (&P == &P_ || (P.array() == P_.array()).all())) {
+      L = *c;
+      return true;
+    }
+    Eigen::LLT<MatN> llt(P);
+    if (llt.info() != Eigen::Success) return false;
+    L = llt.matrixL();
     return true;
   }
 
