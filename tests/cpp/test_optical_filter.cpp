@@ -77,7 +77,7 @@ Mo make_model() {
 template <class Mo>
 class SensorJacobians : public ::testing::Test {};
 using Models = ::testing::Types<Model, InvModel, BModel, BInvModel>;
-TYPED_TEST_SUITE(SensorJacobians, Models);
+TYPED_TEST_SUITE(SensorJacobians, Models, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(SensorJacobians, MatchCentralDifferencesInTheModelsCoordinates) {
   using Mo = TypeParam;
@@ -127,7 +127,7 @@ TYPED_TEST(SensorJacobians, MatchCentralDifferencesInTheModelsCoordinates) {
 template <class Mo>
 class BiasModel : public ::testing::Test {};
 using BiasModels = ::testing::Types<BModel, BInvModel>;
-TYPED_TEST_SUITE(BiasModel, BiasModels);
+TYPED_TEST_SUITE(BiasModel, BiasModels, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(BiasModel, RetractLiftPropagateAndTransitionMatchCentralDifferences) {
   using Mo = TypeParam;
@@ -263,7 +263,7 @@ void expect_consistent(const sim::OpticalMcResult<double>& r) {
 template <class F>
 class OpticalFilter : public ::testing::Test {};
 using Filters = ::testing::Types<filter::Ekf<BModel>, filter::Iekf<BModel>, filter::Ukf<BModel>>;
-TYPED_TEST_SUITE(OpticalFilter, Filters);
+TYPED_TEST_SUITE(OpticalFilter, Filters, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(OpticalFilter, HoverMonteCarloIsConsistentAndTheBiasConverges) {
   Hover h;

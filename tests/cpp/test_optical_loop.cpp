@@ -110,7 +110,7 @@ struct Tag {
   using type = F<M>;
 };
 using Filters = ::testing::Types<Tag<EkfT>, Tag<IekfT>, Tag<UkfT>>;
-TYPED_TEST_SUITE(OpticalLoop, Filters);
+TYPED_TEST_SUITE(OpticalLoop, Filters, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(OpticalLoop, HoversOnTheEstimateOverThePolyhedronWithSrp) {
   using Loop = sim::OpticalClosedLoop<GField, TypeParam::template type, kMaxLandmarks>;
