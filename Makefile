@@ -186,7 +186,11 @@ bench-embedded: sysdeps
 	    -o $(EMB_BUILD)/embedded_steps.o
 	g++ $(EMB_BUILD)/embedded_steps.o -o $(EMB_BUILD)/embedded_steps
 	@echo "== stack frames of the step functions (bytes; -fstack-usage, GCC -O2)"
-	@grep -E ':step_' $(EMB_BUILD)/embedded_steps.su | sed -E 's/^.*:(step_[a-z0-9_]+)[[:space:]]+([0-9]+)[[:space:]]+(.*)$$/  \1 \2 \3/'
+	@grep -E '[ :]step_[a-z0-9_]+\(' $(EMB_BUILD)/embedded_steps.su | \
+	  sed -E 's/^.*[ :](step_[a-z0-9_]+)\(.*[[:space:]]([0-9]+)[[:space:]]+([a-z,]+)$$/  \1 \2 \3/'
+	@echo "== the largest frames of the functions they call (not inlined; a chain's stack is the sum of its frames)"
+	@sort -t"$$(printf '\t')" -k2 -n -r $(EMB_BUILD)/embedded_steps.su | head -10 | \
+	  awk -F'\t' '{n=$$1; sub(/\(.*/,"",n); sub(/^.*[ :]/,"",n); print "  " $$2 " " n}'
 	cmake -S . -B $(EMB_BUILD)/c -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=OFF -DTSE3GNC_BUILD_BENCH=OFF >/dev/null
 	nice cmake --build $(EMB_BUILD)/c --target tse3gnc_c -j $(JOBS) >/dev/null
 	@echo "== code size of the C library (libtse3gnc_c.a, GCC -O2 Release)"; size -t $(EMB_BUILD)/c/libtse3gnc_c.a | tail -1
