@@ -12,4 +12,6 @@ void bind_sim(pybind11::module_ m);       // bindings/sim.cpp
 void bind_gravity_hifi(
     pybind11::module_ m);  // bindings/gravity_hifi.cpp (harmonics, polyhedron, SRP; on dynamics)
 void bind_sensors(pybind11::module_ m);  // bindings/sensors.cpp (camera, altimeter, star tracker, gyro)
+void bind_optical(
+    pybind11::module_ m);  // bindings/optical.cpp (the closed loop on optical navigation; on sim)
 }  // namespace tse3gnc

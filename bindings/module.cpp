@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   tse3gnc::bind_sim(m.def_submodule("sim", "Closed-loop simulation"));
   tse3gnc::bind_sensors(
       m.def_submodule("sensors", "Sensor models: camera, laser altimeter, star tracker, gyro"));
+  tse3gnc::bind_optical(m.attr("sim").cast<pybind11::module_>());
 }

@@ -9,7 +9,7 @@ import numpy as np
 
 from .lie import rotation_angle
 
-__all__ = ["save_all", "trajectory", "states", "estimation_errors", "control", "tracking"]
+__all__ = ["save_all", "trajectory", "states", "estimation_errors", "control", "tracking", "optical"]
 
 
 def _plt() -> Any:
@@ -180,11 +180,50 @@ def tracking(result: Any, path: Path) -> None:
     plt.close(fig)
 
 
+def optical(result: Any, path: Path) -> None:
+    """Optical navigation: landmarks seen and used per image, the altimeter's returns (a cross where it had
+    none), and the gyro bias error with +-3 sigma, against time."""
+    plt = _plt()
+    d = result.data
+    t = d["t"]
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    img = np.isfinite(d["landmarks_seen"])
+    a1.plot(
+        t[img], d["landmarks_seen"][img], ".", ms=3, color="tab:blue", label="seen (visible in the image)"
+    )
+    a1.plot(t[img], d["landmarks_used"][img], ".", ms=2, color="k", label="used in the update")
+    a1.axhline(int(d["max_landmarks_per_image"]), color="0.5", ls="--", lw=0.8, label="maximum per update")
+    a1.set_ylabel("landmarks per image")
+    a1.legend(fontsize=8)
+    rng = d["altimeter_range"]
+    ret = np.isfinite(rng)
+    a2.plot(t[ret], rng[ret], ".", ms=3, color="tab:green", label="return")
+    none = img & ~ret  # the altimeter samples with the camera here (same period in the built-in scenarios)
+    if none.any():
+        a2.plot(t[none], np.full(none.sum(), np.nanmin(rng) if ret.any() else 0.0), "x", color="tab:red",
+                ms=4, label="no return (at an image epoch)")  # fmt: skip
+    a2.set_ylabel("altimeter range [m]")
+    a2.legend(fontsize=8)
+    scale = np.degrees(1.0) * 3600.0  # deg/h
+    for j in range(3):
+        a3.plot(t, d["bias_err"][:, j] * scale, lw=0.8, label=f"b_{'xyz'[j]} error")
+    a3.fill_between(t, -3 * d["bias_sigma"].max(axis=1) * scale, 3 * d["bias_sigma"].max(axis=1) * scale,
+                    color="tab:blue", alpha=0.15, lw=0, label="+-3 sigma (largest axis)")  # fmt: skip
+    a3.set_ylabel("gyro bias error [deg/h]")
+    a3.set_xlabel("t [s]")
+    a3.legend(fontsize=8)
+    a1.set_title(f"{result.summary['scenario']}: optical navigation (filter {result.summary.get('filter')})")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def save_all(result: Any, out: Path) -> list[Path]:
     paths = []
+    opt = "landmarks_seen" in result.data  # an optical run has no full-state measurement to draw
     for name, fn in (
         ("trajectory.png", trajectory),
-        ("states.png", states),
+        *((("optical.png", optical),) if opt else (("states.png", states),)),
         ("estimation_errors.png", estimation_errors),
         ("control.png", control),
         ("tracking.png", tracking),

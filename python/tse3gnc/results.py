@@ -142,7 +142,7 @@ def _fault_flags(data: dict[str, np.ndarray]) -> dict[str, int]:
     see)."""
     ok = np.asarray(data.get("meas_ok", np.ones(len(data["t"]), bool)), bool)
     status = np.asarray(data.get("filter_status", np.zeros(len(data["t"]))))
-    meas = np.asarray(data["meas"])
+    meas = np.asarray(data.get("meas", np.full((len(data["t"]), 1), np.nan)))  # none in an optical run
     same = np.all(meas[1:] == meas[:-1], axis=1) & ok[1:] & ok[:-1]
     return {
         "updates_gated": int(np.count_nonzero(status == _STATUS_GATED)),

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from . import config as _config
+from . import optical as _optical
 from .schema import OPTIONAL_TABLES, PATH_TABLES, SCHEMA, ScenarioError, parse_table, same_base
 
 __all__ = ["Scenario", "ScenarioError", "TABLES", "scenario_dir", "list_scenarios"]
@@ -114,6 +115,7 @@ class Scenario:
     faults: Any
     dispersions: Any
     srp: Any
+    optical: Any = None  # the [optical] table, None without one (tse3gnc.optical)
     source: str = "<dict>"
     raw: dict[str, Any] = dataclasses.field(default_factory=dict, repr=False, compare=False)
     tables: dict[str, Any] = dataclasses.field(default_factory=dict, repr=False, compare=False)
@@ -132,8 +134,15 @@ class Scenario:
         }
 
     def sim_config(self, seed: int = 0, nav: str | None = None, filter: str | None = None) -> Any:
-        """The C++ closed-loop configuration of this scenario (tse3gnc._core.sim.ClosedLoopConfig)."""
-        return _config.build(self.tables, self.source, seed=seed, nav=nav, filter=filter)
+        """The C++ closed-loop configuration of this scenario (tse3gnc._core.sim.ClosedLoopConfig); with an
+        [optical] table a tse3gnc.optical.Setup of it and the OpticalConfig."""
+        cfg = _config.build(self.tables, self.source, seed=seed, nav=nav, filter=filter)
+        if self.optical is None:
+            return cfg
+        field = _optical.nav_field(self.tables)
+        if field is not None:  # the filter's (and the controller's) own field; the truth keeps [gravity]
+            cfg.field = field
+        return _optical.Setup(cfg, _optical.build(self.tables, self.source, seed=seed))
 
     @classmethod
     def load(cls, name_or_path: str | Path) -> Scenario:
@@ -172,6 +181,9 @@ class Scenario:
             if not table:
                 continue
             sub = raw.get(table)
+            if sub is None and table == "optical":  # no optical navigation: the full-state [sensors]
+                t[table] = None
+                continue
             if sub is None:
                 if table not in OPTIONAL_TABLES:
                     raise ScenarioError(f"[{table}]: missing table")
@@ -184,7 +196,10 @@ class Scenario:
         t["spacecraft"]["inertia_kgm2"] = np.diag(inertia) if inertia.shape == (3,) else inertia
         t["filter"]["nav"] = _config.nav_name(t["filter"]["nav"])
         _config.check(_config.build(t, source), t)  # the closed-loop ranges, checked in C++
-        frozen = {name: _frozen(name, t[name]) for name in SCHEMA if name}
+        if t["optical"] is not None:  # the optical configuration's, checked in C++ too
+            _optical.nav_field(t)
+            _optical.check(_optical.build(t, source), t)
+        frozen = {name: None if t[name] is None else _frozen(name, t[name]) for name in SCHEMA if name}
         return cls(top=_frozen("", t), **frozen, source=source, raw=copy.deepcopy(dict(raw)), tables=t)
 
     def with_overrides(self, **tables: Mapping[str, Any]) -> Scenario:

@@ -11,13 +11,15 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
-__all__ = ["OPTIONAL_TABLES", "PATH_TABLES", "SCHEMA", "ScenarioError", "parse_table", "same_base"]
+from .keys import Key
+from .schema_optical import OPTICAL
+
+__all__ = ["Key", "OPTIONAL_TABLES", "PATH_TABLES", "SCHEMA", "ScenarioError", "parse_table", "same_base"]
 
 _DEG = math.pi / 180.0
 
@@ -28,10 +30,13 @@ class ScenarioError(ValueError):
 
 # Unit suffixes: canonical suffix -> {alternative suffix: factor to the canonical unit}.
 _UNITS: dict[str, dict[str, float]] = {
+    # gyro densities: angle random walk rad/s^0.5 (deg/sqrt(h)), rate random walk rad/s^1.5 (deg/h/sqrt(h))
+    "_rad_rts": {"_rad_rts": 1.0, "_deg_rth": _DEG / 60.0},
+    "_rps_rts": {"_rps_rts": 1.0, "_dph_rth": _DEG / 3600.0 / 60.0},
     "_m": {"_m": 1.0, "_km": 1e3},
     "_mps": {"_mps": 1.0, "_kmps": 1e3},
-    "_rad": {"_rad": 1.0, "_deg": _DEG},
-    "_rps": {"_rps": 1.0, "_dps": _DEG},
+    "_rad": {"_rad": 1.0, "_deg": _DEG, "_arcsec": _DEG / 3600.0},
+    "_rps": {"_rps": 1.0, "_dps": _DEG, "_dph": _DEG / 3600.0},
     "_s": {"_s": 1.0, "_min": 60.0, "_h": 3600.0},
 }
 
@@ -55,21 +60,6 @@ def _base(name: str) -> str:
 def same_base(a: str, b: str) -> bool:
     """True if a and b are spellings of one key in different units (``r_m``, ``r_km``)."""
     return _base(a) == _base(b)
-
-
-@dataclass(frozen=True)
-class Key:
-    """One key of a table: its canonical name (with unit suffix), kind, shape, checks and C++ field."""
-
-    name: str
-    kind: str  # "float", "int", "bool", "str", "vec"
-    shape: tuple[int, ...] = ()
-    required: bool = True
-    default: Any = None
-    choices: tuple[str, ...] = ()
-    check: Callable[[Any], bool] | None = None
-    expect: str = ""  # human description of the valid range
-    field: str | None = None  # the ClosedLoopConfig field it sets as is (range-checked in C++)
 
 
 def _pos(x: Any) -> bool:
@@ -217,9 +207,10 @@ SCHEMA: dict[str, list[Key]] = {
         Key("sun_direction", "vec", (3,), required=False, expect="unit vector toward the sun in N"),
         Key("distance_au", "float", required=False, default=1.0),
     ],
+    "optical": OPTICAL,  # optical navigation (issue 15): tse3gnc.schema_optical, tse3gnc.optical
 }
 
-OPTIONAL_TABLES = {"faults", "dispersions", "srp"}
+OPTIONAL_TABLES = {"faults", "dispersions", "srp", "optical"}
 #: Tables that also take quoted dotted keys ("table.key" = { normal = ... }: a dispersion of any scenario key,
 #: tse3gnc.dispersions), gathered as given under "paths".
 PATH_TABLES = {"dispersions"}

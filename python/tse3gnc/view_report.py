@@ -48,9 +48,9 @@ _PARTS = ("mean", "lo", "hi", "min", "max")
 
 def parameters(runs: Any) -> dict[str, np.ndarray]:
     """The dispersed parameters that vary across the runs, as label -> (run,) values."""
-    from .campaign.simulate import BOOKKEEPING, SCALARS
+    from .campaign.simulate import BOOKKEEPING, OPTICAL_NIS, OPTICAL_SCALARS, SCALARS
 
-    skip = set(BOOKKEEPING) | set(SCALARS) | set(OUTCOMES)
+    skip = set(BOOKKEEPING) | set(SCALARS) | set(OUTCOMES) | set(OPTICAL_SCALARS) | set(OPTICAL_NIS)
     out: dict[str, np.ndarray] = {}
     for name in sorted(str(v) for v in runs.data_vars):
         dims = runs[name].dims

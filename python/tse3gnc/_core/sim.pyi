@@ -6,8 +6,9 @@ import numpy
 import numpy.typing
 import tse3gnc._core.control
 import tse3gnc._core.dynamics
+import tse3gnc._core.sensors
 import typing
-__all__: list[str] = ['ClosedLoop', 'ClosedLoopConfig', 'FilterType', 'Measurement', 'Nav', 'SensorFaults', 'Status', 'Termination', 'truth_steps_per_filter_step']
+__all__: list[str] = ['ClosedLoop', 'ClosedLoopConfig', 'FilterType', 'Measurement', 'Nav', 'OpticalClosedLoop', 'OpticalConfig', 'SensorFaults', 'Status', 'Termination', 'truth_steps_per_filter_step']
 class Status:
     """
     Outcome of a filter or integrator step (tse3gnc::Status, conventions.hpp).
@@ -499,6 +500,106 @@ class ClosedLoop:
         ...
     @property
     def wall_s(self) -> float:
+        ...
+class OpticalConfig:
+    """
+    The optical part of a closed loop (sim/optical_closed_loop.hpp): the shape for visibility and altimetry,
+    the filter's landmark map and the truth's (with its map error; None: the same map), the camera, laser
+    altimeter, star tracker and gyro (tse3gnc._core.sensors), each sensor's rate in filter steps (0 = off),
+    the per-landmark NIS gate and the Sun-set window [sunset_start, sunset_end) in seconds. The body's spin
+    rate is the closed loop's (ClosedLoopConfig.spin_rate). first_invalid(spin_rate) runs the C++ checks.
+    """
+    max_landmarks_per_image: typing.ClassVar[int] = 40
+    altimeter: tse3gnc._core.sensors.Altimeter
+    camera: tse3gnc._core.sensors.Camera
+    gyro: tse3gnc._core.sensors.Gyro
+    landmarks: typing.Any
+    shape: typing.Any
+    star_tracker: tse3gnc._core.sensors.StarTracker
+    truth_landmarks: typing.Any
+    def __copy__(self) -> OpticalConfig:
+        ...
+    def __deepcopy__(self, memo: dict) -> OpticalConfig:
+        ...
+    def __init__(self) -> None:
+        ...
+    def first_invalid(self, spin_rate: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Any:
+        """
+        The first invalid part as (field, message) (field e.g. 'optical.shape', 'camera.fx',
+        'landmarks[3].id'), None if valid.
+        """
+    @property
+    def altimeter_every(self) -> int:
+        ...
+    @altimeter_every.setter
+    def altimeter_every(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def camera_every(self) -> int:
+        ...
+    @camera_every.setter
+    def camera_every(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gyro_every(self) -> int:
+        ...
+    @gyro_every.setter
+    def gyro_every(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def landmark_gate(self) -> float:
+        """
+        Per-landmark NIS gate (2 dof; default the 1 - 1e-3 quantile); <= 0: off.
+        """
+    @landmark_gate.setter
+    def landmark_gate(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sunset_end(self) -> float:
+        ...
+    @sunset_end.setter
+    def sunset_end(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sunset_start(self) -> float:
+        ...
+    @sunset_start.setter
+    def sunset_start(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracker_every(self) -> int:
+        ...
+    @tracker_every.setter
+    def tracker_every(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class OpticalClosedLoop:
+    """
+    The closed loop on optical navigation, run in C++: the truth of ClosedLoop (LGVI, the true field, SRP on the
+    truth), the camera, laser altimeter, star tracker and gyro simulated from it at their own rates, the filter
+    config.filter on the gyro-bias model (15 states) updated by them in sequence, guidance and the tracking
+    controller on the estimate (or the truth with nav = truth).
+    
+    OpticalClosedLoop(config: ClosedLoopConfig, optical: OpticalConfig) raises ValueError naming the first
+    invalid field. advance(n) runs up to n filter steps without the GIL; results() returns the record: the
+    states (true_*, est_*, with the gyro bias), the reference, err (common TSE(3) frame), err_filter, sigma and
+    bias_err, bias_sigma (the filter's coordinates), nees (15 dof), per sensor nis_* and dof_* (NaN: no
+    update), landmarks_seen (visible in the image; NaN: no image), landmarks_used (in the update, at most
+    max_landmarks_per_image), altimeter_range (NaN: no return or not due), u, track_dist.
+    """
+    def __init__(self, config: ClosedLoopConfig, optical: OpticalConfig) -> None:
+        ...
+    def advance(self, n: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def results(self) -> dict:
+        ...
+    @property
+    def config(self) -> ClosedLoopConfig:
+        ...
+    @property
+    def done(self) -> bool:
+        ...
+    @property
+    def steps_total(self) -> int:
         ...
 def truth_steps_per_filter_step(filter_dt: typing.SupportsFloat | typing.SupportsIndex, truth_dt: typing.SupportsFloat | typing.SupportsIndex) -> int:
     """

@@ -40,7 +40,8 @@ def open_campaign(out: str | Path) -> tuple[Any, Any]:
     m = st.moments()
     g = st.group[st.group.attrs["stats_group"]]
     nis_dof = int(runs["nis_dof"].values[0])
-    stats = time_dataset(m, g["time"][...], nees_dof=12, nis_dof=nis_dof)
+    nees_dof = int(runs["nees_dof"].values[0]) if "nees_dof" in runs else 12  # 15 for optical navigation
+    stats = time_dataset(m, g["time"][...], nees_dof=nees_dof, nis_dof=nis_dof)
     return runs, stats
 
 

@@ -18,7 +18,8 @@ import numpy as np
 
 from .. import dispersions
 from ..config import nav_name
-from ..results import rotation_angle, summarize
+from ..optical import Setup, run_summary
+from ..results import STATS_AFTER_S, rotation_angle, summarize
 from ..run import closed_loop, sim_config
 from ..scenario import Scenario
 from ..schema import SCHEMA
@@ -41,12 +42,15 @@ SCALARS = (
     "stale_rejected", "gate_recoveries",
 )  # fmt: skip
 EST_RMS = ("theta_deg", "r_m", "omega_dps", "v_mps")
+#: The optical runs' per-run scalars (tse3gnc.optical.run_summary), besides nis_per_dof_<sensor>.
+OPTICAL_SCALARS = ("landmarks_seen_mean", "landmarks_used_mean", "altimeter_returns", "bias_err_rms_rps")
+OPTICAL_NIS = tuple(f"nis_per_dof_{s}" for s in ("gyro", "tracker", "altimeter", "camera"))
 #: What the store keeps of each run's series: the choices of the schema's [dispersions] retention key.
 RETENTION = next(k.choices for k in SCHEMA["dispersions"] if k.name == "retention")
 #: The other per-run variables that are neither outcomes nor dispersed values (store_s: added by the store).
 BOOKKEEPING = (
-    "run", "sim_seed", "completed", "collided", "nis_dof", "samples", "setup_s", "loop_s", "post_s",
-    "worker_s", "store_s", "loop_cpu_s", "cpu_s",
+    "run", "sim_seed", "completed", "collided", "nis_dof", "nees_dof", "samples", "setup_s", "loop_s",
+    "post_s", "worker_s", "store_s", "loop_cpu_s", "cpu_s",
 )  # fmt: skip
 
 
@@ -109,8 +113,10 @@ def run_config(
     sim_seed, rng = run_seed(seed, index)
     d = dispersions.draw(scenario.config["dispersions"], rng, paths)
     dispersed = dispersions.apply_paths(scenario, d["paths"])
-    cfg = dispersions.apply(sim_config(dispersed, seed=sim_seed, nav=resolve_nav(scenario, nav)), d)
-    return cfg, d, sim_seed
+    built = sim_config(dispersed, seed=sim_seed, nav=resolve_nav(scenario, nav))
+    if isinstance(built, Setup):  # optical navigation: the truth-only draws apply to its closed loop
+        return Setup(dispersions.apply(built.config, d), built.optical), d, sim_seed
+    return dispersions.apply(built, d), d, sim_seed
 
 
 def simulate(
@@ -151,7 +157,13 @@ def simulate(
     row.update({f"est_rms_{k}": float(s["est_rms"][k]) for k in EST_RMS})
     row["completed"] = str(s["termination"]) == "completed"
     row["collided"] = bool(s["collided"])
-    row["nis_dof"] = len(np.atleast_1d(cfg.R_sigma))
+    if isinstance(cfg, Setup):  # "nis" is the gyro's; each sensor's NIS per dof is a per-run scalar
+        row["nis_dof"], row["nees_dof"] = 3, 15
+        opt = run_summary(data, min(STATS_AFTER_S, 0.5 * float(data["t"][-1])))
+        row.update({f"nis_per_dof_{k}": _num(v) for k, v in opt["nis_per_dof"].items()})
+        row.update({k: _num(opt[k]) for k in OPTICAL_SCALARS})
+    else:
+        row["nis_dof"], row["nees_dof"] = len(np.atleast_1d(cfg.R_sigma)), 12
     row["samples"] = len(data["t"])
     for name, var in dispersions.FIXED.values():
         row[var] = np.asarray(d[name], dtype=float)
