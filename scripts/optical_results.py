@@ -2,7 +2,7 @@
 Python path (tse3gnc.run: the whole loop in C++ per run). Run under nice; prints one line per case.
 
     python scripts/optical_results.py mc [runs] [duration]       # errors, NEES band, NIS per sensor
-    python scripts/optical_results.py sweep [runs] [duration]    # pixel noise, landmark count, altitude
+    python scripts/optical_results.py sweep [runs] [duration] [rows]  # pixel noise, landmarks, altitude
     python scripts/optical_results.py compare [runs] [duration]  # optical vs full state (paper, realistic)
     python scripts/optical_results.py sunset [runs]              # the Sun behind the body, 90 to 150 s
 
@@ -125,7 +125,10 @@ def main() -> None:
             (f"{n} landmarks", base.with_overrides(optical={"landmark_count": n})) for n in (50, 150, 1500)
         ]
         cases += [(f"{h:.0f} m", at_altitude(base, h)) for h in (250.0, 500.0, 2000.0)]
+        only = sys.argv[4:]  # optional: the labels of the rows to run ("1 px", "250 m")
         for label, s in cases:
+            if only and label not in only:
+                continue
             c1 = cpu()
             line(f"SWEEP {label}", stats(s, runs), c1, runs)
     elif what == "compare":
