@@ -120,7 +120,7 @@ def main() -> None:
     if what == "mc":
         line(f"MC bennu_optical {dur:.0f} s", stats(base, runs), c0, runs)
     elif what == "sweep":
-        cases = [(f"{p} px", base.with_overrides(optical={"camera_sigma_px": p})) for p in (0.25, 1.0, 2.0)]
+        cases = [(f"{p} px", base.with_overrides(optical={"camera_sigma_px": p})) for p in (0.25, 0.5, 1.0, 2.0)]
         cases += [
             (f"{n} landmarks", base.with_overrides(optical={"landmark_count": n})) for n in (50, 150, 1500)
         ]
