@@ -69,7 +69,10 @@ cpp-test: cpp
 # SAN_CXX: clang builds this suite with about 2/3 of the CPU time GCC takes (docs/benchmarks.md, "Test-suite
 # cost"); `make sanitize SAN_CXX=g++` runs it with GCC's sanitizers (also clean).
 # SAN_NICE lowers the build's priority, so that in `make test` the module build and pytest (the longer
-# chain) get the CPU first.
+# chain) get the CPU first. SAN_GROUPS=ON compiles the test files in groups (cmake/TestGroups.cmake: one
+# translation unit and one executable per group, the shared templates instrumented once; about half the CPU
+# of one file each); SAN_GROUPS=OFF builds one executable per file.
+SAN_GROUPS ?= ON
 SAN_TESTS ?=
 SAN_SCALE ?= 0.05
 SAN_CXX ?= clang++-14
@@ -77,7 +80,7 @@ SAN_NICE ?= 0
 san: sysdeps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
 	      -DCMAKE_CXX_FLAGS_DEBUG="-g1" -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
-	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' >/dev/null
+	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' -DTSE3GNC_TEST_GROUPS=$(SAN_GROUPS) >/dev/null
 	$(call timed,sanitized build) nice -n $(SAN_NICE) cmake --build $(SAN_BUILD) -j $(JOBS)
 
 sanitize: san
@@ -137,9 +140,10 @@ cross: sysdeps venv
 timed = $(if $(TIMED),TIMEFORMAT="== time of $(1): %R s wall | %U s user | %S s sys"; time ,)
 
 # HYP_SCALE: `make test` runs the hypothesis robustness suite (tests/python/test_robustness_hypothesis.py,
-# the longest part of pytest) with 0.2 of its inputs (TSE3GNC_HYPOTHESIS_SCALE: 2e4 instead of 1e5);
-# `make test-full` runs it at full scale, on its own so that its input count is asserted.
-HYP_SCALE ?= 0.2
+# the longest part of pytest) with 0.05 of its inputs (TSE3GNC_HYPOTHESIS_SCALE: 5e3 instead of 1e5; it was
+# 0.2 until issue 14's test-suite budget: ~45 % of pytest's CPU); `make test-full` runs it at full scale, on
+# its own so that its input count is asserted.
+HYP_SCALE ?= 0.05
 PYTEST_ARGS ?=
 py-test: py browserdeps
 	$(call timed,pytest) TSE3GNC_HYPOTHESIS_SCALE=$(HYP_SCALE) $(VENV)/bin/pytest -q $(PYTEST_ARGS) tests/python

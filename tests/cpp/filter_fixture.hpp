@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "test_alloc_counter.hpp"
+#include "test_scale.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
@@ -190,16 +191,18 @@ long allocations_over_steps(Filter& f, const Vec12<double>& z, int n = 10) {
 
 /// The gentle-noise Monte Carlo check shared by the filters (per 0.1 s step): process [1e-3 rad, 0.1 m,
 /// 1e-3 rad/s, 1e-2 m/s], measurement [0.02 rad, 5 m, 0.01 rad/s, 0.05 m/s], initial [0.05 rad, 20 m,
-/// 0.02 rad/s, 0.1 m/s]; 100 runs of 30 s. Time-averaged NEES and NIS inside their 95 % intervals, most
+/// 0.02 rad/s, 0.1 m/s]; 100 runs of 30 s (at TSE3GNC_TEST_SCALE < 1, fewer runs, at least 20: the
+/// intervals are those of the runs made). Time-averaged NEES and NIS inside their 95 % intervals, most
 /// steps inside, and every step ok.
 template <class Filter>
 void expect_consistent_gentle(const char* name) {
   const Mat12<double> Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2), Rn = diag_var(0.02, 5, 0.01, 0.05),
                       P0 = diag_var(0.05, 20, 0.02, 0.1);
-  const Mc r = run_mc<Filter>(100, 30, P0, Qn, Rn, 21);
+  const int runs = static_cast<int>(tse3gnc_test::scaled("gentle Monte Carlo runs", 100, 20));
+  const Mc r = run_mc<Filter>(runs, 30, P0, Qn, Rn, 21);
   std::printf(
-      "%s MC (100 runs, 30 s): time-avg NEES %.3f, NIS %.3f, [95%% %.3f, %.3f], steps inside %.1f%%\n", name,
-      r.mean_nees, r.mean_nis, r.lo, r.hi, 100 * r.frac_inside);
+      "%s MC (%d runs, 30 s): time-avg NEES %.3f, NIS %.3f, [95%% %.3f, %.3f], steps inside %.1f%%\n", name,
+      runs, r.mean_nees, r.mean_nis, r.lo, r.hi, 100 * r.frac_inside);
   EXPECT_GT(r.mean_nees, r.lo);
   EXPECT_LT(r.mean_nees, r.hi);
   EXPECT_GT(r.mean_nis, r.lo);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "test_alloc_counter.hpp"
+#include "test_scale.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/dynamics/propagate.hpp"
 #include "tse3gnc/dynamics/rigid_body.hpp"
@@ -205,11 +206,13 @@ TEST(Lgvi, MillionStepsTumblingBennu) {
   // field) keeps a bounded error. Measured: max |dC|/|C| = 3.9e-11 with a slow linear trend of 4e-17 per
   // step, which is round-off (the same run in long double below stays at 1e-15); RKMK4 at the same step
   // drifts 2.8e-6.
-  const Drift<double> d = jacobi_drift<double>(Method::lgvi, 0.01, 1000000, 1000);
+  // At TSE3GNC_TEST_SCALE < 1 (the sanitizers), fewer steps (at least 5e4): the bounds hold a fortiori.
+  const int n = static_cast<int>(tse3gnc_test::scaled("lgvi steps", 1000000, 50000));
+  const Drift<double> d = jacobi_drift<double>(Method::lgvi, 0.01, n, 1000);
   std::printf(
-      "lgvi 1e6 steps (dt 0.01 s): |R^T R - I| = %.2e, max |dC|/|C| = %.3e, fitted change over the run "
+      "lgvi %d steps (dt 0.01 s): |R^T R - I| = %.2e, max |dC|/|C| = %.3e, fitted change over the run "
       "%.2e (C0 = %.6f J)\n",
-      d.orth, d.max_rel, d.fitted_change, d.C0);
+      n, d.orth, d.max_rel, d.fitted_change, d.C0);
   EXPECT_LE(d.orth, 1e-12);
   EXPECT_LE(d.max_rel, 1e-9);
   EXPECT_LE(std::abs(d.fitted_change), 1e-9);
