@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from . import timing
+
 __all__ = ["main"]
 
 _ROWS = (
@@ -59,6 +61,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .run import run
     from .scenario import Scenario
 
+    started = timing.started()  # interpreter and imports: wall and CPU seconds until here
+
     scenario = Scenario.load(args.scenario)
     result = run(scenario, seed=args.seed, nav=args.nav, progress=not args.quiet, filter=args.filter)
     out = Path(args.out or f"results/{scenario.name}_{result.summary['nav']}")
@@ -71,6 +75,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(summary_table([result.summary]))
     extra = (", figures" if not args.no_figures else "") + (", view.html" if args.view else "")
     print(f"\nwrote {out}/ (run.nc, summary.json{extra})")
+    if args.timings:
+        print("\n" + timing.table(started | result.timings))
     return 0
 
 
@@ -90,6 +96,7 @@ def _cmd_mc(args: argparse.Namespace) -> int:
         retention=args.retention,
         batch=args.batch,
         figures=not args.no_figures,
+        processes=not args.threads,
     )
     print(json.dumps(summary, indent=2))
     return 0
@@ -229,6 +236,7 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--no-figures", action="store_true")
     r.add_argument("--view", action="store_true", help="also write view.html (tse3gnc view)")
     r.add_argument("--quiet", action="store_true")
+    r.add_argument("--timings", action="store_true", help="print the time of each part (wall and CPU)")
     r.set_defaults(fn=_cmd_run)
 
     m = sub.add_parser("mc", help="a Monte Carlo campaign on Dask (resumable)")
@@ -253,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
         help="what the store keeps per run (default: the scenario's [dispersions] retention, or decimated)",
     )
     m.add_argument("--batch", type=int, default=None, help="runs per Dask task (default: guided, <= 32)")
+    m.add_argument("--threads", action="store_true", help="one in-process worker, --workers threads")
     m.add_argument("--no-figures", action="store_true")
     m.add_argument("--quiet", action="store_true")
     m.set_defaults(fn=_cmd_mc)

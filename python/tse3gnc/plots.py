@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import multiprocessing as mp
+import os
+import time
+import warnings
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -9,16 +14,33 @@ import numpy as np
 
 from .lie import rotation_angle
 
-__all__ = ["save_all", "trajectory", "states", "estimation_errors", "control", "tracking"]
+__all__ = [
+    "FIGURES",
+    "Drawing",
+    "draw_all",
+    "save_all",
+    "trajectory",
+    "states",
+    "estimation_errors",
+    "control",
+    "tracking",
+]
 
 
-def _plt() -> Any:
-    import matplotlib
+#: Fixed margins of the two kinds of figure: a layout engine (tight_layout, constrained) renders each figure
+#: once more to measure its texts, which cost about a third of the figures' time (docs/benchmarks.md).
+_GRID = dict(left=0.075, right=0.985, bottom=0.055, top=0.94, wspace=0.34, hspace=0.12)
+_PAIR = dict(left=0.1, right=0.97, bottom=0.09, top=0.93, hspace=0.1)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    return plt
+def _figure(size: tuple[float, float], margins: dict[str, float] | None = None) -> Any:
+    """A Figure without pyplot (no global state, no GUI backend; savefig draws it with Agg)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=size)
+    if margins is not None:
+        fig.subplots_adjust(**margins)
+    return fig
 
 
 def _ellipsoid(ax: Any, semi_axes: np.ndarray) -> None:
@@ -36,12 +58,11 @@ def _ellipsoid(ax: Any, semi_axes: np.ndarray) -> None:
 
 def trajectory(result: Any, path: Path) -> None:
     """Fig. 1/4: the trajectory around the body (its ellipsoid drawn) with the reference."""
-    plt = _plt()
     d = result.data
     hover = str(d.get("mode", "hover")) == "hover"
     frame = "B" if hover else "N"
     key = "_r_body" if hover else "_r"
-    fig = plt.figure(figsize=(7, 6))
+    fig = _figure((7, 6), dict(left=0.0, right=1.0, bottom=0.02, top=0.94))
     ax = fig.add_subplot(projection="3d")
     _ellipsoid(ax, np.asarray(d["semi_axes"]) / 1e3)
     tr, es, rf = d["true" + key] / 1e3, d["est" + key] / 1e3, d["ref" + key] / 1e3
@@ -60,14 +81,11 @@ def trajectory(result: Any, path: Path) -> None:
     ax.set_box_aspect(np.ptp(np.vstack([tr, rf, np.diag(d["semi_axes"]) / 1e3]), axis=0) + 1e-9)
     ax.set_title(f"{result.summary['scenario']}: trajectory in {frame} (nav = {result.summary['nav']})")
     ax.legend(loc="upper left", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path, 120)
 
 
 def states(result: Any, path: Path) -> None:
     """Fig. 2/4: measured (grey), filtered (black) and true (red) states."""
-    plt = _plt()
     d = result.data
     t = d["t"]
     rows = [
@@ -81,7 +99,8 @@ def states(result: Any, path: Path) -> None:
         ),
         ("v [m/s]", d["meas_v"], d["est_v"], d["true_v"]),
     ]
-    fig, axes = plt.subplots(4, 3, figsize=(12, 10), sharex=True)
+    fig = _figure((12, 10), _GRID)
+    axes = fig.subplots(4, 3, sharex=True)
     ok = d["meas_ok"].astype(bool)
     for i, (label, m, e, x) in enumerate(rows):
         for j in range(3):
@@ -97,19 +116,17 @@ def states(result: Any, path: Path) -> None:
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{result.summary['scenario']}: measured, filtered and true states")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
 def estimation_errors(result: Any, path: Path) -> None:
     """Fig. 3/5: estimation errors inside +-3 sigma, in the filter's coordinates (where its P lives)."""
-    plt = _plt()
     d = result.data
     t, err, sig = d["t"], d.get("err_filter", d["err"]), d["sigma"]
     scale = np.array([np.degrees(1)] * 3 + [1.0] * 3 + [np.degrees(1)] * 3 + [1.0] * 3)
     names = ["Theta [deg]", "rho [m]", "omega [deg/s]", "v [m/s]"]
-    fig, axes = plt.subplots(4, 3, figsize=(12, 10), sharex=True)
+    fig = _figure((12, 10), _GRID)
+    axes = fig.subplots(4, 3, sharex=True)
     for k in range(12):
         ax = axes[k // 3, k % 3]
         ax.fill_between(
@@ -129,17 +146,15 @@ def estimation_errors(result: Any, path: Path) -> None:
         if s["frac_inside_3sigma"] is not None
         else f"{s['scenario']}: estimation error"
     )
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
 def control(result: Any, path: Path) -> None:
     """Fig. 3/5 (bottom): control force and moment in the spacecraft frame."""
-    plt = _plt()
     d = result.data
     t, u = d["t"], d["u"]
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    fig = _figure((9, 6), _PAIR)
+    a1, a2 = fig.subplots(2, 1, sharex=True)
     for j in range(3):
         a1.plot(t, u[:, 3 + j], lw=0.8, label=f"F_{'xyz'[j]}")
         a2.plot(t, u[:, j], lw=0.8, label=f"M_{'xyz'[j]}")
@@ -150,19 +165,17 @@ def control(result: Any, path: Path) -> None:
     a2.legend(fontsize=8)
     s = result.summary
     a1.set_title(f"{s['scenario']}: control (peak {s['peak_force_N']:.4g} N, {s['peak_torque_Nm']:.4g} N m)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
 def tracking(result: Any, path: Path) -> None:
     """Tracking errors: distance to the reference and attitude error, log scale."""
-    plt = _plt()
     d = result.data
     t = d["t"]
     pos = d["track_dist"] if "track_dist" in d else np.linalg.norm(d["true_r"] - d["ref_r"], axis=1)
     att = np.degrees(rotation_angle(np.einsum("kji,kjl->kil", d["ref_R"], d["true_R"])))
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    fig = _figure((9, 6), _PAIR)
+    a1, a2 = fig.subplots(2, 1, sharex=True)
     a1.semilogy(t, np.maximum(pos, 1e-6), color="k", lw=0.8)
     a1.axhline(0.05 * pos[0], color="tab:orange", ls="--", lw=0.8, label="5 %")
     a1.axhline(0.01 * pos[0], color="tab:red", ls="--", lw=0.8, label="1 %")
@@ -175,21 +188,90 @@ def tracking(result: Any, path: Path) -> None:
     a2.set_xlabel("t [s]")
     a2.legend(fontsize=8)
     a1.set_title(f"{result.summary['scenario']}: tracking errors (true state vs reference)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, 110)
 
 
-def save_all(result: Any, out: Path) -> list[Path]:
-    paths = []
-    for name, fn in (
-        ("trajectory.png", trajectory),
-        ("states.png", states),
-        ("estimation_errors.png", estimation_errors),
-        ("control.png", control),
-        ("tracking.png", tracking),
-    ):
-        p = Path(out) / name
-        fn(result, p)
-        paths.append(p)
-    return paths
+def _save(fig: Any, path: Path, dpi: int) -> None:
+    # zlib level 1: the noisy figures compress 4-13 % less, in half the time of the default level 6
+    fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": 1})
+
+
+#: The figures, the most expensive first (the order a pool hands them out; docs/benchmarks.md).
+FIGURES = ("states", "estimation_errors", "tracking", "control", "trajectory")
+
+_RESULT: Any = None  # the Result a forked figure process draws (inherited by fork, not pickled)
+
+
+def _keep(result: Any) -> None:
+    global _RESULT
+    _RESULT = result
+
+
+def _draw(name: str, out: str) -> tuple[str, float, float]:
+    """Draw one figure of _RESULT into out/<name>.png; (name, wall s, CPU s), imports included."""
+    t, c = time.perf_counter(), time.process_time()
+    globals()[name](_RESULT, Path(out) / f"{name}.png")
+    return name, time.perf_counter() - t, time.process_time() - c
+
+
+def _workers(workers: int | None) -> int:
+    """Figure processes: `workers`, or up to 2 on a machine with 2 or more cores; 0 where fork is missing or
+    in a daemonic process (a Dask worker), which cannot have children."""
+    if "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
+        return 0
+    if workers is None:
+        workers = min(2, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1)
+    return workers if workers > 1 else 0
+
+
+class Drawing:
+    """Figures being drawn (draw_all): ``wait()`` returns {name: (wall s, CPU s)} once all are written."""
+
+    def __init__(self, result: Any, out: Path, workers: int | None) -> None:
+        self.out, self.pool, self.futures = out, None, []
+        n = _workers(workers)
+        if n:
+            with warnings.catch_warnings():  # Python >= 3.12 warns about fork in a process with threads
+                warnings.simplefilter("ignore", DeprecationWarning)
+                self.pool = ProcessPoolExecutor(
+                    n, mp.get_context("fork"), initializer=_keep, initargs=(result,)
+                )
+                self.futures = [self.pool.submit(_draw, name, str(out)) for name in FIGURES]
+        self.result = result
+
+    def wait(self) -> dict[str, tuple[float, float]]:
+        times: dict[str, tuple[float, float]] = {}
+        try:
+            for f in self.futures:
+                name, wall, cpu = f.result()
+                times[name] = (wall, cpu)
+        finally:
+            if self.pool is not None:
+                self.pool.shutdown(cancel_futures=True)
+        _keep(self.result)
+        try:
+            for name in FIGURES:  # in this process: no pool (one core, no fork)
+                if name not in times:
+                    _, wall, cpu = _draw(name, str(self.out))
+                    times[name] = (wall, cpu)
+        finally:
+            _keep(None)
+        return times
+
+
+def draw_all(result: Any, out: str | Path, workers: int | None = None) -> Drawing:
+    """Start drawing every figure of `result` into out (PNG), in `workers` forked processes (default: up to
+    2, none on one core) while the caller goes on (Result.save writes run.nc meanwhile); Drawing.wait()
+    finishes. The figures are the same whichever process draws them."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    return Drawing(result, out, workers)
+
+
+def save_all(result: Any, out: Path, workers: int | None = None) -> list[Path]:
+    """Draw every figure of `result` into out (PNG) and return their paths (see draw_all)."""
+    draw_all(result, out, workers).wait()
+    return [
+        Path(out) / f"{name}.png"
+        for name in ("trajectory", "states", "estimation_errors", "control", "tracking")
+    ]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -224,7 +225,9 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
         "track_dist": "distance from the true position to the reference point (hover) or orbit (orbit)",
         "surface_level": "(x/a)^2 + (y/b)^2 + (z/c)^2 of the true position in B: < 1 inside the body",
     }
-    ds = xr.Dataset(coords={"time": data["t"], "axis": ["x", "y", "z"], "component": _COMPONENTS})
+    # the variables built first and the Dataset made once: assigning them one by one aligns and merges at
+    # each assignment (5x the cost)
+    variables: dict[str, Any] = {}
     for name, arr in data.items():
         if not isinstance(arr, np.ndarray) or arr.ndim == 0 or name == "t" or arr.shape[0] != len(data["t"]):
             continue
@@ -240,12 +243,12 @@ def to_dataset(data: dict[str, np.ndarray], attrs: dict[str, Any]) -> Any:
             dims = ("time", "component")
         else:
             continue
-        ds[name] = (dims, arr)
-        if name in units:
-            ds[name].attrs["units"] = units[name]
+        var = {"units": units[name]} if name in units else {}
         if name in desc:
-            ds[name].attrs["description"] = desc[name]
-    ds["time"].attrs["units"] = "s"
+            var["description"] = desc[name]
+        variables[name] = xr.Variable(dims, arr, var)
+    coords = {"time": ("time", data["t"], {"units": "s"}), "axis": ["x", "y", "z"], "component": _COMPONENTS}
+    ds = xr.Dataset(variables, coords=coords)
     for k, v in attrs.items():
         ds.attrs[k] = v if isinstance(v, str | int | float) else json.dumps(v)
     return ds
@@ -259,6 +262,8 @@ class Result:
     summary: dict[str, Any]
     scenario: Any = None
     _dataset: Any = field(default=None, repr=False)
+    #: Seconds (wall, CPU of this process; of its process for a figure) of the parts of run() and save().
+    timings: dict[str, tuple[float, float]] = field(default_factory=dict, repr=False)
 
     @property
     def dataset(self) -> Any:
@@ -274,15 +279,30 @@ class Result:
             self._dataset = to_dataset(self.data, attrs)
         return self._dataset
 
-    def save(self, out: str | Path, figures: bool = True) -> Path:
-        """Write run.nc (NetCDF), summary.json and, unless figures=False, the figures (PNG) into out."""
+    def save(self, out: str | Path, figures: bool = True, figure_workers: int | None = None) -> Path:
+        """Write run.nc (NetCDF), summary.json and, unless figures=False, the figures (PNG) into out.
+
+        The figures are drawn in up to `figure_workers` forked processes (tse3gnc.plots.draw_all; default
+        2 on a machine with 2 or more cores, 0: in this process) while this one writes run.nc. The seconds
+        (wall, CPU) of each part are added to ``timings``.
+        """
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
-        ds = self.dataset
-        ds.to_netcdf(out / "run.nc", engine="h5netcdf")  # h5netcdf is a dependency (pyproject.toml)
+        drawing = None
         if figures:
             from . import plots  # plots imports nothing from here: the graph stays one-way
 
-            plots.save_all(self, out)
+            drawing = plots.draw_all(self, out, figure_workers)
+        t, c = time.perf_counter(), time.process_time()
+        (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
+        ds = self.dataset  # the first one imports xarray (which imports dask)
+        t1, c1 = time.perf_counter(), time.process_time()
+        ds.to_netcdf(out / "run.nc", engine="h5netcdf")  # h5netcdf is a dependency (pyproject.toml)
+        self.timings["dataset (xarray)"] = (t1 - t, c1 - c)
+        self.timings["netcdf write"] = (time.perf_counter() - t1, time.process_time() - c1)
+        if drawing is not None:
+            t = time.perf_counter()
+            for name, wc in drawing.wait().items():
+                self.timings[f"figure {name}"] = wc
+            self.timings["figures, waited"] = (time.perf_counter() - t, 0.0)
         return out

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
@@ -83,8 +84,10 @@ def run(
         raise ValueError(f"argument 'seed' must be a non-negative integer, got {seed!r}")
     if filter is not None and filter not in FILTERS:
         raise ValueError(f"argument 'filter' must be one of {', '.join(FILTERS)}, got {filter!r}")
+    t0, c0 = time.perf_counter(), time.process_time()
     cfg = sim_config(scenario, seed=int(seed), nav=nav, filter=filter)
     loop = _core.sim.ClosedLoop(cfg)
+    t1, c1 = time.perf_counter(), time.process_time()
     total = loop.steps_total
     if progress and total > 0:
         from tqdm import tqdm
@@ -95,7 +98,16 @@ def run(
                 bar.update(loop.advance(chunk))
     else:
         loop.advance(total)
+    t2, c2 = time.perf_counter(), time.process_time()
     data = postprocess(loop.results(), cfg, loop)
     summary = summarize(data, scenario.name, int(seed), nav_name(nav or scenario.filter.nav))
     summary["filter"] = cfg.filter.name
-    return Result(data=data, summary=summary, scenario=scenario)
+    res = Result(data=data, summary=summary, scenario=scenario)
+    res.timings.update(
+        {
+            "setup": (t1 - t0, c1 - c0),
+            "loop (C++)": (t2 - t1, c2 - c1),
+            "post-processing": (time.perf_counter() - t2, time.process_time() - c2),
+        }
+    )
+    return res

@@ -46,6 +46,7 @@ def montecarlo(
     filter: str | None = None,
     retention: str | None = None,
     commit_s: float = 10.0,
+    processes: bool = True,
 ) -> dict[str, Any]:
     """Run (or resume) a Monte Carlo campaign of `runs` dispersed closed-loop runs and return its summary.
 
@@ -56,7 +57,10 @@ def montecarlo(
       out/campaign.zarr and finished runs already there are skipped. seed: master seed; run i uses
       SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's. filter: "ukf", "ekf" or
       "iekf" in place of the scenario's [filter] type. retention: "summary", "decimated" or "full" in place
-      of the scenario's [dispersions] retention (both become part of the configuration hash).
+      of the scenario's [dispersions] retention (both become part of the configuration hash). processes:
+      False makes the LocalCluster one in-process worker with `workers` threads (the C++ loop releases the
+      GIL; no worker processes to start, no results to serialise; a crash in a run then ends the campaign,
+      which a rerun resumes).
     batch: runs per task (default: guided, from 32 down to 1 at the end). retries: Dask retries of a task
       whose worker died or that raised. commit_s: the client buffers finished batches and commits them to
       the store at most every commit_s seconds, once 32 runs are waiting or 6 commit_s have passed (and
@@ -144,7 +148,7 @@ def montecarlo(
         if pending and workers == 0:
             n_workers = run_local(job, pending, batch, on_result)
         elif pending:
-            n_workers = run_dask(job, pending, workers, scheduler, batch, retries, on_result, acc)
+            n_workers = run_dask(job, pending, workers, scheduler, batch, retries, on_result, acc, processes)
         flush()
     except KeyboardInterrupt:
         flush()

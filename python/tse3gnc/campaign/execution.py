@@ -57,9 +57,12 @@ def run_dask(
     retries: int,
     on_result: Callable[[BatchResult], None],
     clock: dict[str, float],
+    processes: bool = True,
 ) -> int:
     """Submit the pending runs to a Dask cluster, hand each batch over when done; return the worker count
-    (threads of the scheduler's workers, or the LocalCluster's processes)."""
+    (threads of the scheduler's workers, or the LocalCluster's processes, or with processes=False the
+    threads of its one in-process worker: the C++ loop releases the GIL, so threads run loops in parallel
+    without starting processes or serialising the results)."""
     import logging
 
     from distributed import Client, LocalCluster, as_completed
@@ -73,9 +76,9 @@ def run_dask(
         n_workers = int(workers or os.cpu_count() or 1)
         n_workers = max(1, min(n_workers, len(pending)))
         cluster = LocalCluster(
-            n_workers=n_workers,
-            threads_per_worker=1,
-            processes=True,
+            n_workers=n_workers if processes else 1,
+            threads_per_worker=1 if processes else n_workers,
+            processes=processes,
             dashboard_address=None,
             # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
             scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},

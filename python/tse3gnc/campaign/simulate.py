@@ -130,7 +130,7 @@ def simulate(
     cfg, d, sim_seed = run_config(scenario, seed, index, nav, paths)
     t1, c1 = time.perf_counter(), time.thread_time()
     data = closed_loop(cfg)
-    t2, c2 = time.perf_counter(), time.thread_time()
+    c2 = time.thread_time()
     s = summarize(data, scenario.name, sim_seed, nav)
     err = np.asarray(data["err"], dtype=float)
     u = np.asarray(data["u"], dtype=float)
@@ -163,7 +163,8 @@ def simulate(
         )
     row["loop_s"] = float(data["wall_s"])  # the C++ loop alone
     row["setup_s"] = t1 - t0  # seeding, dispersion draw, configuration
-    row["post_s"] = time.perf_counter() - t2  # Python: post-processing, summary, series
+    # Python: the loop's construction and record (results(), postprocess), the summary and the series
+    row["post_s"] = time.perf_counter() - t1 - row["loop_s"]
     row["worker_s"] = time.perf_counter() - t0
     # CPU seconds of this thread (the C++ loop runs in it, without the GIL): unlike the wall times above,
     # they do not grow when other processes share the cores
