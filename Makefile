@@ -197,6 +197,14 @@ bench-embedded: sysdeps
 	@echo "== step times over $(EMB_STEPS) steps ($$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), load $$(cut -d' ' -f1-3 /proc/loadavg))"
 	$(EMB_BUILD)/embedded_steps $(EMB_STEPS)
 
+# Monte Carlo throughput (issue 14 item 3; docs/benchmarks.md): T1 vs T2 efficiency and the whole 1000-run
+# `tse3gnc mc bennu --workers 2`, worker processes and threads, with shares, CPU and load (quiet machine).
+.PHONY: bench-mc
+MC_RUNS ?= 60
+MC_CAMPAIGN ?= 1000
+bench-mc: py
+	PY=$(VPY) scripts/bench_mc.sh $(MC_RUNS) $(MC_CAMPAIGN)
+
 lint: sysdeps venv stubs-check
 	clang-format --dry-run -Werror $$(git ls-files '*.hpp' '*.cpp')
 	$(VENV)/bin/ruff check python tests/python cpp/bench

@@ -2,21 +2,17 @@
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
-import time
-import warnings
-from concurrent.futures import ProcessPoolExecutor
+import functools
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .forked import Pending
 from .lie import rotation_angle
 
 __all__ = [
     "FIGURES",
-    "Drawing",
     "draw_all",
     "save_all",
     "trajectory",
@@ -196,82 +192,23 @@ def _save(fig: Any, path: Path, dpi: int) -> None:
     fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": 1})
 
 
-#: The figures, the most expensive first (the order a pool hands them out; docs/benchmarks.md).
+#: The figures, the most expensive first (the order the figure processes take them; docs/benchmarks.md).
 FIGURES = ("states", "estimation_errors", "tracking", "control", "trajectory")
 
-_RESULT: Any = None  # the Result a forked figure process draws (inherited by fork, not pickled)
 
-
-def _keep(result: Any) -> None:
-    global _RESULT
-    _RESULT = result
-
-
-def _draw(name: str, out: str) -> tuple[str, float, float]:
-    """Draw one figure of _RESULT into out/<name>.png; (name, wall s, CPU s), imports included."""
-    t, c = time.perf_counter(), time.process_time()
-    globals()[name](_RESULT, Path(out) / f"{name}.png")
-    return name, time.perf_counter() - t, time.process_time() - c
-
-
-def _workers(workers: int | None) -> int:
-    """Figure processes: `workers`, or up to 2 on a machine with 2 or more cores; 0 where fork is missing or
-    in a daemonic process (a Dask worker), which cannot have children."""
-    if "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
-        return 0
-    if workers is None:
-        workers = min(2, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1)
-    return workers if workers > 1 else 0
-
-
-class Drawing:
-    """Figures being drawn (draw_all): ``wait()`` returns {name: (wall s, CPU s)} once all are written."""
-
-    def __init__(self, result: Any, out: Path, workers: int | None) -> None:
-        self.out, self.pool, self.futures = out, None, []
-        n = _workers(workers)
-        if n:
-            with warnings.catch_warnings():  # Python >= 3.12 warns about fork in a process with threads
-                warnings.simplefilter("ignore", DeprecationWarning)
-                self.pool = ProcessPoolExecutor(
-                    n, mp.get_context("fork"), initializer=_keep, initargs=(result,)
-                )
-                self.futures = [self.pool.submit(_draw, name, str(out)) for name in FIGURES]
-        self.result = result
-
-    def wait(self) -> dict[str, tuple[float, float]]:
-        times: dict[str, tuple[float, float]] = {}
-        try:
-            for f in self.futures:
-                name, wall, cpu = f.result()
-                times[name] = (wall, cpu)
-        finally:
-            if self.pool is not None:
-                self.pool.shutdown(cancel_futures=True)
-        _keep(self.result)
-        try:
-            for name in FIGURES:  # in this process: no pool (one core, no fork)
-                if name not in times:
-                    _, wall, cpu = _draw(name, str(self.out))
-                    times[name] = (wall, cpu)
-        finally:
-            _keep(None)
-        return times
-
-
-def draw_all(result: Any, out: str | Path, workers: int | None = None) -> Drawing:
-    """Start drawing every figure of `result` into out (PNG), in `workers` forked processes (default: up to
-    2, none on one core) while the caller goes on (Result.save writes run.nc meanwhile); Drawing.wait()
-    finishes. The figures are the same whichever process draws them."""
+def draw_all(result: Any, out: str | Path, workers: int | None = None) -> Pending:
+    """Start drawing every figure of `result` into out/<name>.png in `workers` forked processes (default:
+    up to 2, none on one core; tse3gnc.forked) while the caller goes on (Result.save writes run.nc
+    meanwhile); its wait() finishes and returns {name: (None, wall s, CPU s)}. The figures are the same
+    whichever process draws them."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    return Drawing(result, out, workers)
+    fns = {name: globals()[name] for name in FIGURES}
+    return Pending({n: functools.partial(f, result, out / f"{n}.png") for n, f in fns.items()}, workers)
 
 
 def save_all(result: Any, out: Path, workers: int | None = None) -> list[Path]:
     """Draw every figure of `result` into out (PNG) and return their paths (see draw_all)."""
     draw_all(result, out, workers).wait()
-    return [
-        Path(out) / f"{name}.png"
-        for name in ("trajectory", "states", "estimation_errors", "control", "tracking")
-    ]
+    names = ("trajectory", "states", "estimation_errors", "control", "tracking")
+    return [Path(out) / f"{name}.png" for name in names]

@@ -302,7 +302,7 @@ class Result:
         self.timings["netcdf write"] = (time.perf_counter() - t1, time.process_time() - c1)
         if drawing is not None:
             t = time.perf_counter()
-            for name, wc in drawing.wait().items():
-                self.timings[f"figure {name}"] = wc
+            for name, (_, wall, cpu) in drawing.wait().items():
+                self.timings[f"figure {name}"] = (wall, cpu)
             self.timings["figures, waited"] = (time.perf_counter() - t, 0.0)
         return out

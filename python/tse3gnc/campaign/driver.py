@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,17 @@ def _check_int(name: str, x: Any, lowest: int) -> None:
     if isinstance(x, bool) or not isinstance(x, int | np.integer) or x < lowest:
         kind = "positive" if lowest > 0 else "non-negative"
         raise ValueError(f"argument {name!r} must be a {kind} integer, got {x!r}")
+
+
+def _preload(figures: bool) -> None:
+    """Import the modules of the statistics and figures (xarray, which imports dask.array, and matplotlib's
+    Figure and Agg), so that the end of the campaign does not wait for them."""
+    import xarray  # noqa: F401
+
+    xarray.Dataset({"x": ("t", np.zeros(1))})  # its first Dataset imports dask.array
+    if figures:
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
 
 
 def montecarlo(
@@ -144,6 +156,11 @@ def montecarlo(
 
     job = (scenario, int(seed), nav, grid, paths)
     n_workers = 0
+    # the statistics' imports, in the background while the runs go on (about 1 CPU-s); joined before the
+    # statistics, whose figures fork (a fork during an import would leave the child without the module)
+    preload = threading.Thread(target=_preload, args=(figures,), daemon=True)
+    if pending:
+        preload.start()
     try:
         if pending and workers == 0:
             n_workers = run_local(job, pending, batch, on_result)
@@ -161,6 +178,8 @@ def montecarlo(
     finally:
         bar.close()
     t_stats = time.perf_counter()
+    if preload.is_alive():
+        preload.join()
     store.finish()
     runs_ds, stats = open_campaign(root)
     summary = summarize_campaign(runs_ds, stats, merged, store.manifest)

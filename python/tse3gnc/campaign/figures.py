@@ -3,10 +3,13 @@ convergence times. Each figure is returned as PNG bytes (the caller writes it be
 
 from __future__ import annotations
 
+import functools
 import io
 from typing import Any
 
 import numpy as np
+
+from ..forked import Pending
 
 __all__ = ["figures"]
 
@@ -47,40 +50,43 @@ def _thin(y: np.ndarray, kind: str) -> np.ndarray:
     return blocks[:, 0]
 
 
-def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
-    """{"nees.png", "envelopes.png", "convergence.png": PNG bytes} (the first only if the filter ran)."""
-    out: dict[str, bytes] = {}
-    t = st["time"].values
-    n = summary["runs"]
-    title = (
-        f"{summary['scenario']}: {n} runs (seed {summary['seed']}, nav = {summary['nav']}, "
+def _title(summary: dict[str, Any]) -> str:
+    return (
+        f"{summary['scenario']}: {summary['runs']} runs (seed {summary['seed']}, nav = {summary['nav']}, "
         f"filter = {summary.get('filter')})"
     )
-    if summary.get("nees_band_fraction") is not None:
-        fig, axes = _fig(2, 1, (8, 6.5), sharex=True)
-        for ax, name, dof in ((axes[0], "nees", summary["nees_dof"]), (axes[1], "nis", summary["nis_dof"])):
-            mean = st[f"{name}_mean"].values
-            m = np.isfinite(mean)
-            ax.plot(t[m], mean[m], lw=0.8, color="tab:blue", label=f"mean {name.upper()} over runs")
-            ax.fill_between(
-                t[m],
-                st[f"{name}_band_lo"].values[m],
-                st[f"{name}_band_hi"].values[m],
-                color="tab:green",
-                alpha=0.3,
-                label=f"{100 * summary['band_level']:.0f} % chi-square band (dof {dof})",
-            )
-            ax.axhline(dof, color="k", lw=0.6, ls="--")
-            span = mean[m]
-            if span.size and np.nanmax(span) > 10 * max(np.nanmin(span), 1e-300):
-                ax.set_yscale("log")  # an inconsistent transient spans decades; a consistent mean does not
-            frac = summary[f"{name}_band_fraction"] or 0.0
-            ax.set_ylabel(name.upper())
-            ax.set_title(f"{name.upper()}: {100 * frac:.1f} % of samples inside the band", fontsize=9)
-            ax.legend(fontsize=8, loc="upper right")
-        axes[1].set_xlabel("t [s]")
-        fig.suptitle(title, fontsize=10)
-        out["nees.png"] = _png(fig)
+
+
+def _nees(summary: dict[str, Any], st: Any) -> bytes:
+    t = st["time"].values
+    fig, axes = _fig(2, 1, (8, 6.5), sharex=True)
+    for ax, name, dof in ((axes[0], "nees", summary["nees_dof"]), (axes[1], "nis", summary["nis_dof"])):
+        mean = st[f"{name}_mean"].values
+        m = np.isfinite(mean)
+        ax.plot(t[m], mean[m], lw=0.8, color="tab:blue", label=f"mean {name.upper()} over runs")
+        ax.fill_between(
+            t[m],
+            st[f"{name}_band_lo"].values[m],
+            st[f"{name}_band_hi"].values[m],
+            color="tab:green",
+            alpha=0.3,
+            label=f"{100 * summary['band_level']:.0f} % chi-square band (dof {dof})",
+        )
+        ax.axhline(dof, color="k", lw=0.6, ls="--")
+        span = mean[m]
+        if span.size and np.nanmax(span) > 10 * max(np.nanmin(span), 1e-300):
+            ax.set_yscale("log")  # an inconsistent transient spans decades; a consistent mean does not
+        frac = summary[f"{name}_band_fraction"] or 0.0
+        ax.set_ylabel(name.upper())
+        ax.set_title(f"{name.upper()}: {100 * frac:.1f} % of samples inside the band", fontsize=9)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[1].set_xlabel("t [s]")
+    fig.suptitle(_title(summary), fontsize=10)
+    return _png(fig)
+
+
+def _envelopes(summary: dict[str, Any], st: Any) -> bytes:
+    t = st["time"].values
     fig, axes = _fig(2, 2, (10, 6.5), sharex=True)
     panels = (
         ("pos_err", "tracking position error [m]"),
@@ -102,15 +108,31 @@ def figures(summary: dict[str, Any], runs: Any, st: Any) -> dict[str, bytes]:
         ax.legend(fontsize=8)
     for ax in axes[1]:
         ax.set_xlabel("t [s]")
-    fig.suptitle(f"{title}: error envelopes across runs", fontsize=10)
-    out["envelopes.png"] = _png(fig)
+    fig.suptitle(f"{_title(summary)}: error envelopes across runs", fontsize=10)
+    return _png(fig)
+
+
+def _convergence(summary: dict[str, Any], completed: np.ndarray, t5: np.ndarray) -> bytes:
+    n = summary["runs"]
     fig, ax = _fig(1, 1, (7, 4))
-    c = np.where(runs["completed"].values, runs["t_pos_5pct_s"].values, np.nan)
+    c = np.where(completed, t5, np.nan)
     c = c[np.isfinite(c)]
     if c.size:
         ax.hist(c, bins=max(5, min(50, int(np.sqrt(c.size)) * 2)), color="tab:blue", alpha=0.8)
     ax.set_xlabel("time to position error within 5 % of its initial value, staying [s]")
     ax.set_ylabel("runs")
-    ax.set_title(f"{title}\nconverged {c.size} of {n} ({100 * c.size / n:.1f} %)", fontsize=9)
-    out["convergence.png"] = _png(fig)
-    return out
+    ax.set_title(f"{_title(summary)}\nconverged {c.size} of {n} ({100 * c.size / n:.1f} %)", fontsize=9)
+    return _png(fig)
+
+
+def figures(summary: dict[str, Any], runs: Any, st: Any, workers: int | None = None) -> dict[str, bytes]:
+    """{"nees.png", "envelopes.png", "convergence.png": PNG bytes} (the first only if the filter ran),
+    drawn in up to `workers` forked processes (tse3gnc.forked; default 2 on a machine with 2 cores)."""
+    tasks = {}
+    if summary.get("nees_band_fraction") is not None:
+        tasks["nees.png"] = functools.partial(_nees, summary, st)
+    tasks["envelopes.png"] = functools.partial(_envelopes, summary, st)
+    # the histogram needs one column only: loaded here (a lazily opened store is not read after a fork)
+    done = np.asarray(runs["completed"].values), np.asarray(runs["t_pos_5pct_s"].values)
+    tasks["convergence.png"] = functools.partial(_convergence, summary, *done)
+    return {k: v for k, (v, _, _) in Pending(tasks, workers).wait().items()}
