@@ -1,7 +1,7 @@
 #!/bin/bash
 # Monte Carlo throughput of the Bennu campaign (issue 14 item 3), for the quiet machine (`make bench-mc`):
-#  - T1 vs T2: RUNS runs on 1 Dask worker against 2*RUNS on 2 (worker processes, then one process with
-#    threads), with each run's split (C++ loop, Python, Dask/idle) and the loop's slowdown with two at once;
+#  - T1 vs T2: RUNS runs on 1 worker against 2*RUNS on 2 (Dask worker processes, then threads of one
+#    process without Dask), each run's split (C++ loop, Python, Dask/idle), the loop's slowdown with two;
 #  - the whole `tse3gnc mc bennu --runs CAMPAIGN --workers 2` command (processes and threads): wall, CPU
 #    (user+sys with its worker processes), startup, statistics and the shares.
 # Every part prints the load average; the first line names the CPU. Figures: docs/benchmarks.md.

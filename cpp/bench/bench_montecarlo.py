@@ -63,13 +63,13 @@ def _maxrss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def _cluster(workers: int, processes: bool = True):
+def _cluster(workers: int):
     from distributed import LocalCluster
 
     return LocalCluster(
-        n_workers=workers if processes else 1,
-        threads_per_worker=1 if processes else workers,
-        processes=processes,
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
         dashboard_address=None,
         scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
         silence_logs=logging.ERROR,
@@ -85,18 +85,23 @@ def throughput(scenario, workers: int, runs: int, tmp: Path, processes: bool = T
 
     mode = "processes" if processes else "threads"
     print(f"# {workers} worker(s) ({mode}), {runs} runs, load average {load()}", flush=True)
-    cluster = _cluster(workers, processes)
-    try:
-        with Client(cluster) as client:
-            client.run(_warm)
-            cpu0 = sum(client.run(_cpu_s).values()) if processes else _cpu_s()
-            out = tmp / f"w{workers}{mode}"
-            s = mc.montecarlo(scenario, runs, scheduler=cluster.scheduler_address, out=out, progress=False,
-                              figures=False)  # fmt: skip
-            # the workers' CPU (processes), or this whole process's (threads: the workers, the client, Dask)
-            cpu = (sum(client.run(_cpu_s).values()) if processes else _cpu_s()) - cpu0
-    finally:
-        cluster.close()
+    out = tmp / f"w{workers}{mode}"
+    if not processes:  # threads of this process (montecarlo(processes=False)): its CPU is the campaign's
+        cpu0 = _cpu_s()
+        s = mc.montecarlo(scenario, runs, workers=workers, processes=False, out=out, progress=False,
+                          figures=False)  # fmt: skip
+        cpu = _cpu_s() - cpu0
+    else:
+        cluster = _cluster(workers)
+        try:
+            with Client(cluster) as client:
+                client.run(_warm)
+                cpu0 = sum(client.run(_cpu_s).values())
+                addr = cluster.scheduler_address
+                s = mc.montecarlo(scenario, runs, scheduler=addr, out=out, progress=False, figures=False)
+                cpu = sum(client.run(_cpu_s).values()) - cpu0  # the workers' CPU
+        finally:
+            cluster.close()
     runs_ds, _ = mc.open_campaign(out)
     part = {
         k: float(np.sum(runs_ds[k].values))
@@ -215,7 +220,7 @@ def main() -> None:
     p.add_argument("--scaling", default="100,1000", help="campaign sizes for the scaling table ('' for none)")
     p.add_argument("--scaling-duration", type=float, default=30.0, help="scenario duration for scaling [s]")
     p.add_argument("--summary-from", type=int, default=10000, help="sizes from this on keep summaries only")
-    p.add_argument("--threads", action="store_true", help="also measure a 1-process worker with threads")
+    p.add_argument("--threads", action="store_true", help="also measure threads of one process (no Dask)")
     p.add_argument("--campaign", type=int, default=0, help="also time a whole `tse3gnc mc` of this many runs")
     p.add_argument("--campaign-modes", default="processes", help="processes,threads: the campaigns to time")
     p.add_argument("--one", nargs=5, help=argparse.SUPPRESS)

@@ -261,7 +261,7 @@ def main(argv: list[str] | None = None) -> int:
         help="what the store keeps per run (default: the scenario's [dispersions] retention, or decimated)",
     )
     m.add_argument("--batch", type=int, default=None, help="runs per Dask task (default: guided, <= 32)")
-    m.add_argument("--threads", action="store_true", help="one in-process worker, --workers threads")
+    m.add_argument("--threads", action="store_true", help="--workers threads in this process, not Dask")
     m.add_argument("--no-figures", action="store_true")
     m.add_argument("--quiet", action="store_true")
     m.set_defaults(fn=_cmd_mc)

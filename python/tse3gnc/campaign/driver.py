@@ -4,6 +4,7 @@ as it arrives, then summarise from the store."""
 from __future__ import annotations
 
 import json
+import os
 import sys
 import threading
 import time
@@ -14,7 +15,7 @@ import numpy as np
 
 from .. import dispersions
 from ..scenario import Scenario
-from .execution import run_dask, run_local
+from .execution import run_dask, run_local, run_threads
 from .moments import Moments
 from .report import open_campaign
 from .simulate import BatchResult, Grid, resolve_nav
@@ -70,9 +71,9 @@ def montecarlo(
       SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's. filter: "ukf", "ekf" or
       "iekf" in place of the scenario's [filter] type. retention: "summary", "decimated" or "full" in place
       of the scenario's [dispersions] retention (both become part of the configuration hash). processes:
-      False makes the LocalCluster one in-process worker with `workers` threads (the C++ loop releases the
-      GIL; no worker processes to start, no results to serialise; a crash in a run then ends the campaign,
-      which a rerun resumes).
+      False runs the batches on `workers` threads of this process instead of a Dask LocalCluster
+      (execution.run_threads: the C++ loop releases the GIL; no cluster to start, no results to serialise;
+      a crash in a run then ends the campaign, which a rerun resumes).
     batch: runs per task (default: guided, from 32 down to 1 at the end). retries: Dask retries of a task
       whose worker died or that raised. commit_s: the client buffers finished batches and commits them to
       the store at most every commit_s seconds, once 32 runs are waiting or 6 commit_s have passed (and
@@ -164,8 +165,11 @@ def montecarlo(
     try:
         if pending and workers == 0:
             n_workers = run_local(job, pending, batch, on_result)
+        elif pending and not processes and scheduler is None:
+            n = max(1, min(int(workers or os.cpu_count() or 1), len(pending)))
+            n_workers = run_threads(job, pending, n, batch, on_result)
         elif pending:
-            n_workers = run_dask(job, pending, workers, scheduler, batch, retries, on_result, acc, processes)
+            n_workers = run_dask(job, pending, workers, scheduler, batch, retries, on_result, acc)
         flush()
     except KeyboardInterrupt:
         flush()

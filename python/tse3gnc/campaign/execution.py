@@ -14,7 +14,7 @@ from ..scenario import Scenario
 from .simulate import BatchResult, Grid, run_batch
 from .storage import config_hash
 
-__all__ = ["MAX_BATCH", "batches", "run_local", "run_dask"]
+__all__ = ["MAX_BATCH", "batches", "run_local", "run_threads", "run_dask"]
 
 #: Runs per task at most: amortises the task overhead and the Moments sent back per task (about 3 MB for a
 #: 3,000-sample grid), while keeping the tail, and the work a lost worker takes with it, short.
@@ -48,6 +48,33 @@ def run_local(
     return 1
 
 
+def run_threads(
+    job: Job, pending: list[int], workers: int, batch: int | None, on_result: Callable[[BatchResult], None]
+) -> int:
+    """Run the pending runs on `workers` threads of this process (no Dask: no cluster to start, no results
+    to serialise; the C++ loop releases the GIL, so the loops run in parallel and only the Python parts of
+    the runs take turns); returns the thread count."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
+    scenario, seed, nav, grid, paths = job
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="tse3gnc-mc") as pool:
+        futures = {
+            pool.submit(run_batch, scenario, seed, b, nav, grid, paths): b
+            for b in batches(pending, workers, batch)
+        }
+        try:
+            for fut in as_completed(futures):
+                try:
+                    res = fut.result()
+                except Exception as exc:  # noqa: BLE001 - report its runs, as run_dask does
+                    res = BatchResult(failed={i: f"{type(exc).__name__}: {exc}" for i in futures[fut]})
+                on_result(res)
+        finally:
+            for f in futures:
+                f.cancel()
+    return workers
+
+
 def run_dask(
     job: Job,
     pending: list[int],
@@ -57,12 +84,9 @@ def run_dask(
     retries: int,
     on_result: Callable[[BatchResult], None],
     clock: dict[str, float],
-    processes: bool = True,
 ) -> int:
     """Submit the pending runs to a Dask cluster, hand each batch over when done; return the worker count
-    (threads of the scheduler's workers, or the LocalCluster's processes, or with processes=False the
-    threads of its one in-process worker: the C++ loop releases the GIL, so threads run loops in parallel
-    without starting processes or serialising the results)."""
+    (threads of the scheduler's workers, or the LocalCluster's processes)."""
     import logging
 
     from distributed import Client, LocalCluster, as_completed
@@ -76,9 +100,9 @@ def run_dask(
         n_workers = int(workers or os.cpu_count() or 1)
         n_workers = max(1, min(n_workers, len(pending)))
         cluster = LocalCluster(
-            n_workers=n_workers if processes else 1,
-            threads_per_worker=1 if processes else n_workers,
-            processes=processes,
+            n_workers=n_workers,
+            threads_per_worker=1,
+            processes=True,
             dashboard_address=None,
             # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
             scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
