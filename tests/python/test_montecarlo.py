@@ -281,6 +281,19 @@ def test_runs_identical_with_one_and_two_workers(tmp_path):
 
 
 @needs_sim
+def test_threads_give_the_runs_and_statistics_of_one_process(tmp_path):
+    # processes=False (tse3gnc mc --threads): the batches on threads of this process, the C++ loops in
+    # parallel without the GIL; the same runs and statistics as in process
+    s = _small(5.0)
+    kw = {"seed": 5, "progress": False, "figures": False}
+    mc.montecarlo(s, runs=4, workers=0, out=tmp_path / "w0", **kw)
+    two = mc.montecarlo(s, runs=4, workers=2, processes=False, out=tmp_path / "t2", batch=1, **kw)
+    assert two["workers"] == 2 and two["runs_new"] == 4 and two["failed"] == {}
+    _assert_same_runs(_runs(tmp_path / "w0"), _runs(tmp_path / "t2"))
+    _assert_same_stats(tmp_path / "w0", tmp_path / "t2")
+
+
+@needs_sim
 def test_manifest_mismatch_is_a_clear_error(tmp_path):
     s = _small(5.0)
     mc.montecarlo(s, runs=1, workers=0, out=tmp_path, seed=1, progress=False, figures=False)

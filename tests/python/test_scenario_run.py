@@ -151,6 +151,29 @@ def test_save_writes_netcdf_summary_and_figures(tmp_path):
         assert (out / name).stat().st_size > 10_000
 
 
+def test_figures_drawn_in_forked_processes_equal_those_drawn_here(tmp_path):
+    # tse3gnc run draws its figures in two forked processes (tse3gnc.forked) while it writes run.nc: byte
+    # for byte the figures one process draws (two of them here, for the sake of time)
+    import functools
+
+    from tse3gnc import plots
+    from tse3gnc.forked import Pending
+
+    res = run(short("bennu", 3.0), seed=1)
+    for where, n in (("f", 2), ("h", 0)):
+        (tmp_path / where).mkdir()
+        tasks = {
+            k: functools.partial(getattr(plots, k), res, tmp_path / where / f"{k}.png")
+            for k in ("control", "tracking")
+        }
+        done = Pending(tasks, n).wait()
+        assert set(done) == set(tasks) and all(wall > 0 and cpu > 0 for _, wall, cpu in done.values())
+    for k in ("control", "tracking"):
+        assert (tmp_path / "f" / f"{k}.png").read_bytes() == (tmp_path / "h" / f"{k}.png").read_bytes()
+    assert {"setup", "loop (C++)", "post-processing"} <= set(res.timings)
+    assert set(plots.FIGURES) == {"trajectory", "states", "estimation_errors", "control", "tracking"}
+
+
 def test_cli_run_and_errors(tmp_path, capsys):
     p = tmp_path / "short.toml"
     text = (tse3gnc.scenario.scenario_dir() / "bennu_clear.toml").read_text()
@@ -159,6 +182,19 @@ def test_cli_run_and_errors(tmp_path, capsys):
         cli_main(["run", str(p), "--out", str(tmp_path / "o"), "--seed", "2", "--quiet", "--no-figures"]) == 0
     )
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["seed"] == 2
+    capsys.readouterr()
+    assert (
+        cli_main(["run", str(p), "--out", str(tmp_path / "t"), "--quiet", "--no-figures", "--timings"]) == 0
+    )
+    printed = capsys.readouterr().out
+    for part in (
+        "interpreter and imports",
+        "loop (C++)",
+        "dataset (xarray)",
+        "netcdf write",
+        "whole command",
+    ):
+        assert part in printed
     p.write_text(text.replace("mass_kg = 60.0", "mass_kg = -1.0"))
     assert cli_main(["run", str(p), "--quiet"]) == 2
     assert "[spacecraft] mass_kg" in capsys.readouterr().err
