@@ -62,6 +62,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .scenario import Scenario
 
     started = timing.started()  # interpreter and imports: wall and CPU seconds until here
+    if not args.no_figures:
+        from . import plots
+
+        plots.preload()  # matplotlib, imported while the C++ loop runs
 
     scenario = Scenario.load(args.scenario)
     result = run(scenario, seed=args.seed, nav=args.nav, progress=not args.quiet, filter=args.filter)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -14,6 +15,7 @@ from .lie import rotation_angle
 __all__ = [
     "FIGURES",
     "draw_all",
+    "preload",
     "save_all",
     "trajectory",
     "states",
@@ -196,6 +198,24 @@ def _save(fig: Any, path: Path, dpi: int) -> None:
 FIGURES = ("states", "estimation_errors", "tracking", "control", "trajectory")
 
 
+_PRELOAD: list[threading.Thread] = []
+
+
+def _import_matplotlib() -> None:
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
+    import mpl_toolkits.mplot3d  # noqa: F401
+
+
+def preload() -> None:
+    """Import matplotlib (Figure, Agg, 3-D axes) in a background thread: tse3gnc run starts it before the
+    closed loop, which releases the GIL, so that the figure processes fork with it imported (once, not
+    once per process); draw_all waits for it (a fork in the middle of an import would break the child)."""
+    if not _PRELOAD:
+        _PRELOAD.append(threading.Thread(target=_import_matplotlib, daemon=True))
+        _PRELOAD[0].start()
+
+
 def draw_all(result: Any, out: str | Path, workers: int | None = None) -> Pending:
     """Start drawing every figure of `result` into out/<name>.png in `workers` forked processes (default:
     up to 2, none on one core; tse3gnc.forked) while the caller goes on (Result.save writes run.nc
@@ -203,6 +223,8 @@ def draw_all(result: Any, out: str | Path, workers: int | None = None) -> Pendin
     whichever process draws them."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    for thread in _PRELOAD:
+        thread.join()
     fns = {name: globals()[name] for name in FIGURES}
     return Pending({n: functools.partial(f, result, out / f"{n}.png") for n, f in fns.items()}, workers)
 

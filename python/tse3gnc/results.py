@@ -262,7 +262,7 @@ class Result:
     summary: dict[str, Any]
     scenario: Any = None
     _dataset: Any = field(default=None, repr=False)
-    #: Seconds (wall, CPU of this process; of its process for a figure) of the parts of run() and save().
+    #: Seconds (wall, CPU of the calling thread; of its process for a figure) of run() and save()'s parts.
     timings: dict[str, tuple[float, float]] = field(default_factory=dict, repr=False)
 
     @property
@@ -293,13 +293,13 @@ class Result:
             from . import plots  # plots imports nothing from here: the graph stays one-way
 
             drawing = plots.draw_all(self, out, figure_workers)
-        t, c = time.perf_counter(), time.process_time()
+        t, c = time.perf_counter(), time.thread_time()
         (out / "summary.json").write_text(json.dumps(self.summary, indent=2) + "\n")
         ds = self.dataset  # the first one imports xarray (which imports dask)
-        t1, c1 = time.perf_counter(), time.process_time()
+        t1, c1 = time.perf_counter(), time.thread_time()
         ds.to_netcdf(out / "run.nc", engine="h5netcdf")  # h5netcdf is a dependency (pyproject.toml)
         self.timings["dataset (xarray)"] = (t1 - t, c1 - c)
-        self.timings["netcdf write"] = (time.perf_counter() - t1, time.process_time() - c1)
+        self.timings["netcdf write"] = (time.perf_counter() - t1, time.thread_time() - c1)
         if drawing is not None:
             t = time.perf_counter()
             for name, (_, wall, cpu) in drawing.wait().items():

@@ -84,10 +84,10 @@ def run(
         raise ValueError(f"argument 'seed' must be a non-negative integer, got {seed!r}")
     if filter is not None and filter not in FILTERS:
         raise ValueError(f"argument 'filter' must be one of {', '.join(FILTERS)}, got {filter!r}")
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0, c0 = time.perf_counter(), time.thread_time()
     cfg = sim_config(scenario, seed=int(seed), nav=nav, filter=filter)
     loop = _core.sim.ClosedLoop(cfg)
-    t1, c1 = time.perf_counter(), time.process_time()
+    t1, c1 = time.perf_counter(), time.thread_time()
     total = loop.steps_total
     if progress and total > 0:
         from tqdm import tqdm
@@ -98,7 +98,7 @@ def run(
                 bar.update(loop.advance(chunk))
     else:
         loop.advance(total)
-    t2, c2 = time.perf_counter(), time.process_time()
+    t2, c2 = time.perf_counter(), time.thread_time()
     data = postprocess(loop.results(), cfg, loop)
     summary = summarize(data, scenario.name, int(seed), nav_name(nav or scenario.filter.nav))
     summary["filter"] = cfg.filter.name
@@ -107,7 +107,7 @@ def run(
         {
             "setup": (t1 - t0, c1 - c0),
             "loop (C++)": (t2 - t1, c2 - c1),
-            "post-processing": (time.perf_counter() - t2, time.process_time() - c2),
+            "post-processing": (time.perf_counter() - t2, time.thread_time() - c2),
         }
     )
     return res
