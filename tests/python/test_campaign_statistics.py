@@ -100,6 +100,36 @@ def test_one_and_two_workers_give_identical_statistics(campaigns):
             assert one[k] == two[k], k
 
 
+def test_moments_add_is_the_double_double_formulas_bit_for_bit():
+    # Moments.add writes into preallocated buffers; it must give exactly what the double-double formulas
+    # (two-sum, Dekker's product) give on fresh arrays, NaN gaps, short runs and signed zeros included
+    from tse3gnc.campaign import moments as mm
+
+    rng = np.random.default_rng(11)
+    k = 257
+    m = Moments({"e": (k, 3)}, extrema=("e",))
+    ref = {n: np.zeros((k, 3)) for n in ("hi", "lo", "sq_hi", "sq_lo")}
+    lo_, hi_ = np.full((k, 3), np.inf), np.full((k, 3), -np.inf)
+    for r in range(12):
+        n = k if r % 3 else int(rng.integers(1, k))
+        x = rng.normal(size=(n, 3)) * 10.0 ** rng.integers(-9, 9)
+        x[rng.random(n) < 0.1, 1] = np.nan
+        x[:2] = -0.0 if r % 4 == 0 else x[:2]
+        m.add("e", x)
+        v = np.full((k, 3), np.nan)
+        v[:n] = x
+        ok = np.isfinite(v).all(axis=1)
+        z = np.where(ok[:, None], v, 0.0)
+        ref["hi"], ref["lo"] = mm._dd_add(ref["hi"], ref["lo"], z, np.zeros_like(z))
+        ref["sq_hi"], ref["sq_lo"] = mm._dd_add(ref["sq_hi"], ref["sq_lo"], *mm._two_prod(z, z))
+        lo_ = np.where(ok[:, None], np.minimum(lo_, z), lo_)
+        hi_ = np.where(ok[:, None], np.maximum(hi_, z), hi_)
+    p = m.parts["e"]
+    for got, want in ((p["sum_hi"], ref["hi"]), (p["sum_lo"], ref["lo"]), (p["sq_hi"], ref["sq_hi"]),
+                      (p["sq_lo"], ref["sq_lo"]), (p["min"], lo_), (p["max"], hi_)):  # fmt: skip
+        assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
+
+
 def test_moments_merge_in_any_order_and_round_trip_through_their_flat_form():
     rng = np.random.default_rng(3)
     x = 1e4 + rng.standard_normal((300, 40))  # mean far above the spread: the variance needs care
