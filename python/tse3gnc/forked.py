@@ -11,7 +11,7 @@ import multiprocessing as mp
 import os
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
@@ -40,7 +40,7 @@ class Pending:
     """Tasks running in `n` forked processes (see workers), handed out in their order (put the longest
     first); ``wait()`` returns {key: (value, wall s, CPU s)}. With no processes they run in wait()."""
 
-    def __init__(self, tasks: dict[str, Callable[[], Any]], n: int | None = None) -> None:
+    def __init__(self, tasks: Mapping[str, Callable[[], Any]], n: int | None = None) -> None:
         self.tasks, self.pool, self.futures = dict(tasks), None, []
         count = min(workers(n), len(tasks))
         if count > 1:
