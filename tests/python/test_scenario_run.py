@@ -160,7 +160,7 @@ def test_figures_drawn_in_forked_processes_equal_those_drawn_here(tmp_path):
     from tse3gnc.forked import Pending
 
     res = run(short("bennu", 3.0), seed=1)
-    for where, n in (("f", 2), ("h", 0)):
+    for where, n in (("h", 0), ("f", 2)):  # here first: the forked processes inherit its matplotlib
         (tmp_path / where).mkdir()
         tasks = {
             k: functools.partial(getattr(plots, k), res, tmp_path / where / f"{k}.png")
