@@ -6,14 +6,14 @@
 #    (user+sys with its worker processes), startup, statistics and the shares.
 # Every part prints the load average; the first line names the CPU. Figures: docs/benchmarks.md.
 # Usage: scripts/bench_mc.sh [RUNS=60] [CAMPAIGN=1000] [MODES=processes,threads]
-# Environment: PY (default .venv/bin/python), TSE3GNC_CORE_DIR / PYTHONPATH for a developer module.
+# Environment: PY (default .venv/bin/python: the installed package, `make py`); for a developer module
+# PYTHONPATH=$PWD/python TSE3GNC_CORE_DIR=<dir of _core*.so>.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${1:-60}
 CAMPAIGN=${2:-1000}
 MODES=${3:-processes,threads}
 PY=${PY:-.venv/bin/python}
-export PYTHONPATH=${PYTHONPATH:-$PWD/python}
 echo "# $(date -u +%FT%TZ) $(git rev-parse --short HEAD 2>/dev/null || true); $(nproc) cores;" \
      "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load average $(cut -d' ' -f1-3 /proc/loadavg)"
 /usr/bin/time -f "# bench_mc: wall %e s, CPU user %U s + sys %S s (with all child processes)" \
