@@ -64,16 +64,20 @@ def _maxrss_mb() -> float:
 
 
 def _cluster(workers: int):
+    import dask
     from distributed import LocalCluster
 
-    return LocalCluster(
-        n_workers=workers,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-        silence_logs=logging.ERROR,
-    )
+    from tse3gnc.campaign.execution import QUIET_WORKERS
+
+    with dask.config.set(QUIET_WORKERS):  # the workers montecarlo starts
+        return LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+            silence_logs=logging.ERROR,
+        )
 
 
 def throughput(scenario, workers: int, runs: int, tmp: Path, processes: bool = True) -> dict:

@@ -14,7 +14,7 @@ from ..scenario import Scenario
 from .simulate import BatchResult, Grid, run_batch
 from .storage import config_hash
 
-__all__ = ["MAX_BATCH", "batches", "run_local", "run_threads", "run_dask"]
+__all__ = ["MAX_BATCH", "QUIET_WORKERS", "batches", "run_local", "run_threads", "run_dask"]
 
 #: Runs per task at most: amortises the task overhead and the Moments sent back per task (about 3 MB for a
 #: 3,000-sample grid), while keeping the tail, and the work a lost worker takes with it, short.
@@ -34,6 +34,16 @@ def batches(pending: list[int], workers: int, batch: int | None) -> list[list[in
         i += b
     return out
 
+
+#: Dask configuration of the LocalCluster's workers. A worker's own background work runs on the cores the
+#: runs need: the statistical profiler (every 10 ms), the memory and system monitors (100 and 500 ms),
+#: 4-5 % of a core per worker; 2-2.5 % with the profiler off and the monitors at 1 s and 2 s
+#: (docs/benchmarks.md). Memory limits still apply, checked every second.
+QUIET_WORKERS = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
 
 Job = tuple[Scenario, int, str, Grid, list[dispersions.Entry]]  # scenario, seed, nav, grid, path entries
 
@@ -75,6 +85,22 @@ def run_threads(
     return workers
 
 
+def _local_cluster(n_workers: int) -> Any:
+    import logging
+
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=n_workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
+        scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+        silence_logs=logging.ERROR,
+    )
+
+
 def run_dask(
     job: Job,
     pending: list[int],
@@ -87,9 +113,8 @@ def run_dask(
 ) -> int:
     """Submit the pending runs to a Dask cluster, hand each batch over when done; return the worker count
     (threads of the scheduler's workers, or the LocalCluster's processes)."""
-    import logging
-
-    from distributed import Client, LocalCluster, as_completed
+    import dask
+    from distributed import Client, as_completed
 
     scenario, seed, nav, grid, paths = job
     cluster = None
@@ -99,16 +124,10 @@ def run_dask(
     else:
         n_workers = int(workers or os.cpu_count() or 1)
         n_workers = max(1, min(n_workers, len(pending)))
-        cluster = LocalCluster(
-            n_workers=n_workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
-            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-            silence_logs=logging.ERROR,
-        )
+        with dask.config.set(QUIET_WORKERS):  # the Nannies keep it for a worker they restart
+            cluster = _local_cluster(n_workers)
         client = Client(cluster)
+
     futures = []
     try:
         client.wait_for_workers(1)
