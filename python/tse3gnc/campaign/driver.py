@@ -4,7 +4,9 @@ as it arrives, then summarise from the store."""
 from __future__ import annotations
 
 import json
+import os
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Any
@@ -13,7 +15,7 @@ import numpy as np
 
 from .. import dispersions
 from ..scenario import Scenario
-from .execution import run_dask, run_local
+from .execution import run_dask, run_local, run_threads
 from .moments import Moments
 from .report import open_campaign
 from .simulate import BatchResult, Grid, resolve_nav
@@ -31,6 +33,17 @@ def _check_int(name: str, x: Any, lowest: int) -> None:
         raise ValueError(f"argument {name!r} must be a {kind} integer, got {x!r}")
 
 
+def _preload(figures: bool) -> None:
+    """Import the modules of the statistics and figures (xarray, which imports dask.array, and matplotlib's
+    Figure and Agg), so that the end of the campaign does not wait for them."""
+    import xarray  # noqa: F401
+
+    xarray.Dataset({"x": ("t", np.zeros(1))})  # its first Dataset imports dask.array
+    if figures:
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+
+
 def montecarlo(
     scenario: Scenario | str,
     runs: int,
@@ -46,6 +59,7 @@ def montecarlo(
     filter: str | None = None,
     retention: str | None = None,
     commit_s: float = 10.0,
+    processes: bool = True,
 ) -> dict[str, Any]:
     """Run (or resume) a Monte Carlo campaign of `runs` dispersed closed-loop runs and return its summary.
 
@@ -56,7 +70,10 @@ def montecarlo(
       out/campaign.zarr and finished runs already there are skipped. seed: master seed; run i uses
       SeedSequence(seed).spawn(runs)[i]. nav: "ukf", "truth" or the scenario's. filter: "ukf", "ekf" or
       "iekf" in place of the scenario's [filter] type. retention: "summary", "decimated" or "full" in place
-      of the scenario's [dispersions] retention (both become part of the configuration hash).
+      of the scenario's [dispersions] retention (both become part of the configuration hash). processes:
+      False runs the batches on `workers` threads of this process instead of a Dask LocalCluster
+      (execution.run_threads: the C++ loop releases the GIL; no cluster to start, no results to serialise;
+      a crash in a run then ends the campaign, which a rerun resumes).
     batch: runs per task (default: guided, from 32 down to 1 at the end). retries: Dask retries of a task
       whose worker died or that raised. commit_s: the client buffers finished batches and commits them to
       the store at most every commit_s seconds, once 32 runs are waiting or 6 commit_s have passed (and
@@ -140,9 +157,17 @@ def montecarlo(
 
     job = (scenario, int(seed), nav, grid, paths)
     n_workers = 0
+    # the statistics' imports, in the background while the runs go on (about 1 CPU-s); joined before the
+    # statistics, whose figures fork (a fork during an import would leave the child without the module)
+    preload = threading.Thread(target=_preload, args=(figures,), daemon=True)
+    if pending:
+        preload.start()
     try:
         if pending and workers == 0:
             n_workers = run_local(job, pending, batch, on_result)
+        elif pending and not processes and scheduler is None:
+            n = max(1, min(int(workers or os.cpu_count() or 1), len(pending)))
+            n_workers = run_threads(job, pending, n, batch, on_result)
         elif pending:
             n_workers = run_dask(job, pending, workers, scheduler, batch, retries, on_result, acc)
         flush()
@@ -157,6 +182,8 @@ def montecarlo(
     finally:
         bar.close()
     t_stats = time.perf_counter()
+    if preload.is_alive():
+        preload.join()
     store.finish()
     runs_ds, stats = open_campaign(root)
     summary = summarize_campaign(runs_ds, stats, merged, store.manifest)

@@ -14,7 +14,7 @@ from ..scenario import Scenario
 from .simulate import BatchResult, Grid, run_batch
 from .storage import config_hash
 
-__all__ = ["MAX_BATCH", "batches", "run_local", "run_dask"]
+__all__ = ["MAX_BATCH", "QUIET_WORKERS", "batches", "run_local", "run_threads", "run_dask"]
 
 #: Runs per task at most: amortises the task overhead and the Moments sent back per task (about 3 MB for a
 #: 3,000-sample grid), while keeping the tail, and the work a lost worker takes with it, short.
@@ -35,6 +35,16 @@ def batches(pending: list[int], workers: int, batch: int | None) -> list[list[in
     return out
 
 
+#: Dask configuration of the LocalCluster's workers. A worker's own background work runs on the cores the
+#: runs need: the statistical profiler (every 10 ms), the memory and system monitors (100 and 500 ms),
+#: 4-5 % of a core per worker; 2-2.5 % with the profiler off and the monitors at 1 s and 2 s
+#: (docs/benchmarks.md). Memory limits still apply, checked every second.
+QUIET_WORKERS = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
+
 Job = tuple[Scenario, int, str, Grid, list[dispersions.Entry]]  # scenario, seed, nav, grid, path entries
 
 
@@ -46,6 +56,49 @@ def run_local(
     for b in batches(pending, 1, batch or 1):
         on_result(run_batch(scenario, seed, b, nav, grid, paths))
     return 1
+
+
+def run_threads(
+    job: Job, pending: list[int], workers: int, batch: int | None, on_result: Callable[[BatchResult], None]
+) -> int:
+    """Run the pending runs on `workers` threads of this process (no Dask: no cluster to start, no results
+    to serialise; the C++ loop releases the GIL, so the loops run in parallel and only the Python parts of
+    the runs take turns); returns the thread count."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
+    scenario, seed, nav, grid, paths = job
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="tse3gnc-mc") as pool:
+        futures = {
+            pool.submit(run_batch, scenario, seed, b, nav, grid, paths): b
+            for b in batches(pending, workers, batch)
+        }
+        try:
+            for fut in as_completed(futures):
+                try:
+                    res = fut.result()
+                except Exception as exc:  # noqa: BLE001 - report its runs, as run_dask does
+                    res = BatchResult(failed={i: f"{type(exc).__name__}: {exc}" for i in futures[fut]})
+                on_result(res)
+        finally:
+            for f in futures:
+                f.cancel()
+    return workers
+
+
+def _local_cluster(n_workers: int) -> Any:
+    import logging
+
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=n_workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
+        scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+        silence_logs=logging.ERROR,
+    )
 
 
 def run_dask(
@@ -60,9 +113,8 @@ def run_dask(
 ) -> int:
     """Submit the pending runs to a Dask cluster, hand each batch over when done; return the worker count
     (threads of the scheduler's workers, or the LocalCluster's processes)."""
-    import logging
-
-    from distributed import Client, LocalCluster, as_completed
+    import dask
+    from distributed import Client, as_completed
 
     scenario, seed, nav, grid, paths = job
     cluster = None
@@ -72,16 +124,10 @@ def run_dask(
     else:
         n_workers = int(workers or os.cpu_count() or 1)
         n_workers = max(1, min(n_workers, len(pending)))
-        cluster = LocalCluster(
-            n_workers=n_workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
-            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-            silence_logs=logging.ERROR,
-        )
+        with dask.config.set(QUIET_WORKERS):  # the Nannies keep it for a worker they restart
+            cluster = _local_cluster(n_workers)
         client = Client(cluster)
+
     futures = []
     try:
         client.wait_for_workers(1)
