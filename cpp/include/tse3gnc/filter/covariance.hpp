@@ -20,6 +20,45 @@ inline void symmetrize(Mat& A) noexcept {
   A = (typename Mat::Scalar(0.5) * (A + A.transpose())).eval();
 }
 
+/// Sum of the outer products a_k b_k^T of the columns of A (R x K) and B (C x K), K rank-1 updates in
+/// fixed size (Eigen's A B^T takes its dynamic-size GEMM kernel, slower for these 12 x 24 blocks).
+template <class S, int R, int C, int K>
+inline Eigen::Matrix<S, R, C> sum_outer(const Eigen::Matrix<S, R, K>& A,
+                                        const Eigen::Matrix<S, C, K>& B) noexcept {
+  Eigen::Matrix<S, R, C> out = Eigen::Matrix<S, R, C>::Zero();
+  for (int k = 0; k < K; ++k) out.noalias() += A.col(k) * B.col(k).transpose();
+  return out;
+}
+
+/// B = L^-1 B and B = L^-T B for a lower-triangular G x G factor L: forward and back substitution in fixed
+/// size, a row of B at a time (Eigen's triangular solve of a matrix takes its dynamic-size kernel).
+template <class S, int G, int C>
+inline void lower_solve_in_place(const Eigen::Matrix<S, G, G>& L,
+                                 Eigen::Matrix<S, G, C, Eigen::RowMajor>& B) noexcept {
+  for (int i = 0; i < G; ++i) {
+    Eigen::Matrix<S, 1, C> r = B.row(i);
+    for (int k = 0; k < i; ++k) r -= L(i, k) * B.row(k);
+    B.row(i) = r / L(i, i);
+  }
+}
+template <class S, int G, int C>
+inline void lower_transpose_solve_in_place(const Eigen::Matrix<S, G, G>& L,
+                                           Eigen::Matrix<S, G, C, Eigen::RowMajor>& B) noexcept {
+  for (int i = G - 1; i >= 0; --i) {
+    Eigen::Matrix<S, 1, C> r = B.row(i);
+    for (int k = i + 1; k < G; ++k) r -= L(k, i) * B.row(k);
+    B.row(i) = r / L(i, i);
+  }
+}
+
+/// |L^-1|_F^2 of a lower-triangular N x N matrix with a non-zero diagonal (L^-1 by lower_solve_in_place).
+template <class S, int N>
+inline S inverse_squared_norm(const Eigen::Matrix<S, N, N>& L) noexcept {
+  Eigen::Matrix<S, N, N, Eigen::RowMajor> X = Eigen::Matrix<S, N, N, Eigen::RowMajor>::Identity();
+  lower_solve_in_place<S, N, N>(L, X);
+  return X.squaredNorm();
+}
+
 /// Keep P symmetric positive definite, in a way that does not depend on the units of its coordinates.
 /// With D = diag(P) > 0, take the correlation matrix C = D^-1/2 P D^-1/2 (unit diagonal) and its Cholesky
 /// factor L. P is accepted if trace(C^-1) = |L^-1|_F^2 <= 1 / floor_rel, which bounds the smallest
@@ -43,11 +82,10 @@ inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_ab
     MatN C = s.asDiagonal() * P * s.asDiagonal();
     Eigen::LLT<MatN> llt(C);
     if (llt.info() == Eigen::Success) {
-      MatN Linv = MatN::Identity();
-      llt.matrixL().solveInPlace(Linv);
-      if (Linv.squaredNorm() <= S(1) / floor_rel) {
+      const MatN L = llt.matrixL();
+      if (inverse_squared_norm<S, N>(L) <= S(1) / floor_rel) {
         if (chol) {
-          *chol = d.cwiseSqrt().asDiagonal() * MatN(llt.matrixL());
+          *chol = d.cwiseSqrt().asDiagonal() * L;
           if (chol_ok) *chol_ok = true;
         }
         return false;

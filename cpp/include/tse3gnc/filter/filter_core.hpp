@@ -184,9 +184,14 @@ class FilterCore {
         continue;
       }
       // K = P_xz P_zz^-1 by the Cholesky factor P_zz = L L^T: W = L^-1 P_xz^T, K^T = L^-T W (the two
-      // triangular solves of lzz.solve), and K P_zz K^T = W^T W (no product with P_zz).
-      const Eigen::Matrix<S, G, N> W = lzz.matrixL().solve(in.Pxz.transpose());
-      const MatNG K = lzz.matrixU().solve(W).transpose();
+      // triangular solves of lzz.solve, in fixed size: covariance.hpp), and K P_zz K^T = W^T W (no product
+      // with P_zz).
+      const MatG Lz = lzz.matrixL();
+      Eigen::Matrix<S, G, N, Eigen::RowMajor> W = in.Pxz.transpose();
+      lower_solve_in_place<S, G, N>(Lz, W);
+      Eigen::Matrix<S, G, N, Eigen::RowMajor> Kt = W;
+      lower_transpose_solve_in_place<S, G, N>(Lz, Kt);
+      const MatNG K = Kt.transpose();
       const State xn = model_.retract(x, K * in.r);
       MatN Pn;
       if constexpr (Derived::joseph) {
@@ -196,7 +201,7 @@ class FilterCore {
         Pn.noalias() += K * in.Rz * K.transpose();
       } else {
         Pn = P;
-        Pn.noalias() -= W.transpose() * W;
+        for (int k = 0; k < G; ++k) Pn.noalias() -= W.row(k).transpose() * W.row(k);  // W^T W, rank-1 updates
       }
       if (!Pn.allFinite() || !detail::state_finite(xn)) {
         res.status = Status::rejected;

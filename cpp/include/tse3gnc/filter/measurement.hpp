@@ -64,18 +64,24 @@ inline Vec12<S> compose(Measurement kind, const Vec12<S>& z, const Vec12<S>& d) 
   return out;
 }
 
+/// The pose residual (below) with R_p = exp(Theta_p^) of z_pred given, for many z_meas against one z_pred.
+template <class S>
+inline Vec12<S> pose_residual(const Vec12<S>& z_meas, const Vec12<S>& z_pred, const Mat3<S>& Rp) noexcept {
+  Vec12<S> y = z_meas - z_pred;
+  const Vec3<S> tm = z_meas.template head<3>();
+  // R_p^T R_m in a fixed order: the batched update sigma points equal it (simd/fixed_order.hpp).
+  y.template head<3>() = so3::log<S>(fixed_order::tmul33(Rp, so3::exp<S>(tm)));
+  return y;
+}
+
 /// z_meas (-) z_pred in R^12, formed through the group for the attitude (pose) or the pose (se3_log).
 template <class S>
 inline Vec12<S> residual(Measurement kind, const Vec12<S>& z_meas, const Vec12<S>& z_pred) noexcept {
+  if (kind == Measurement::pose)
+    return pose_residual<S>(z_meas, z_pred, so3::exp<S>(Vec3<S>(z_pred.template head<3>())));
   Vec12<S> y = z_meas - z_pred;
-  if (kind == Measurement::pose) {
-    const Vec3<S> tm = z_meas.template head<3>(), tp = z_pred.template head<3>();
-    // R_p^T R_m in a fixed order: the batched update sigma points equal it (simd/fixed_order.hpp).
-    y.template head<3>() = so3::log<S>(fixed_order::tmul33(so3::exp<S>(tp), so3::exp<S>(tm)));
-  } else {
-    const Vec6<S> xm = z_meas.template head<6>(), xp = z_pred.template head<6>();
-    y.template head<6>() = se3::log<S>(se3::exp<S>(xp).inverse() * se3::exp<S>(xm));
-  }
+  const Vec6<S> xm = z_meas.template head<6>(), xp = z_pred.template head<6>();
+  y.template head<6>() = se3::log<S>(se3::exp<S>(xp).inverse() * se3::exp<S>(xm));
   return y;
 }
 

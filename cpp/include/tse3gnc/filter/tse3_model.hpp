@@ -127,12 +127,13 @@ struct Tse3Model {
         const tse3gnc::State<P> xb{x.R.template cast<P>(), x.r.template cast<P>(), x.omega.template cast<P>(),
                                    x.v.template cast<P>()};
         const Vec12<P> z0b = z0.template cast<P>();
+        // exp of the predicted attitude once (every lane would compute the same; pose_residual).
+        const Mat3<P> Rp = so3::exp<S>(Vec3<S>(z0.template head<3>())).template cast<P>();
         for (int k0 = 0; k0 < count; k0 += W) {
           Vec12<P> xib;
           for (int i = 0; i < W; ++i)
             simd::set_lane(xib, i, k0 + i < count ? xi[k0 + i] : Vec12<S>::Zero().eval());
-          const Vec12<P> yb =
-              filter::residual<P>(measurement, measure<P>(measurement, tse3_retract<P>(xb, xib)), z0b);
+          const Vec12<P> yb = pose_residual<P>(measure<P>(measurement, tse3_retract<P>(xb, xib)), z0b, Rp);
           for (int i = 0; i < W && k0 + i < count; ++i) y[k0 + i] = simd::lane(yb, i);
         }
         return;

@@ -126,8 +126,7 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
     Eigen::Matrix<S, N, 2 * N> E;
     for (int k = 0; k < 2 * N; ++k) E.col(k) = model_.lift(x_pred, xs[k]);
     VecN mean = wd_.wj * E.rowwise().sum();
-    MatN P1;
-    P1.noalias() = E * E.transpose();
+    MatN P1 = sum_outer<S, N, N, 2 * N>(E, E);  // E E^T (covariance.hpp)
     P1 = wd_.wj * P1 + wd_.mean_term(N) * (mean * mean.transpose());
 
     // Noise sigma points through f(x_hat, u, w_j), the state unperturbed (Eq. 40 corrected; 42, 45).
@@ -189,10 +188,8 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
       Y.col(k) = y[k];
     }
     const VecG ysum = Y.rowwise().sum();
-    Eigen::Matrix<S, G, G> Pyy;
-    Eigen::Matrix<S, N, G> Pxy;
-    Pyy.noalias() = Y * Y.transpose();
-    Pxy.noalias() = X * Y.transpose();
+    const Eigen::Matrix<S, G, G> Pyy = sum_outer<S, G, G, 2 * N>(Y, Y);  // covariance.hpp
+    const Eigen::Matrix<S, N, G> Pxy = sum_outer<S, N, G, 2 * N>(X, Y);
     const VecG ybar = wu_.wj * ysum;  // z_hat = z0 (+) ybar: w_m0 on the centre (Eq. 47 corrected)
     in.Pzz = wu_.wj * Pyy + wu_.mean_term(N) * (ybar * ybar.transpose()) + meas.noise(model_, z0, g);
     // sum_j xi_j = 0, so sum_j w_j xi_j (y_j - ybar)^T = w_j sum_j xi_j y_j^T.

@@ -15,7 +15,11 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#if defined(__GNUC__) && (defined(__SSE2__) || defined(__AVX__))
+#include <immintrin.h>
+#endif
 
 #include "tse3gnc/lie/series.hpp"
 #include "tse3gnc/lie/so3.hpp"
@@ -36,38 +40,87 @@ struct Mask {
   }
 };
 
+#if defined(__GNUC__)
+#define TSE3GNC_PACK_INLINE inline __attribute__((always_inline))
+#else
+#define TSE3GNC_PACK_INLINE inline
+#endif
+
+#if defined(__GNUC__)
+/// A GCC/Clang vector of W doubles (the attribute needs a literal size, hence one specialization per W).
+template <int W>
+struct VectorOf;
+template <>
+struct VectorOf<2> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct VectorOf<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VectorOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+#endif
+
 template <int W>
 struct Pack {
-  double v[W];
+#if defined(__GNUC__)
+  /// A GCC/Clang vector of W doubles: one register of a target with W-wide vectors (AVX: 4), otherwise
+  /// lowered by the compiler to narrower registers (two SSE2 registers under -march=x86-64) with the same
+  /// lane-wise IEEE operations. Inside a struct it keeps the ordinary x86-64 calling convention (no -Wpsabi
+  /// warning without AVX).
+  using Vec = typename VectorOf<W>::type;
+#define TSE3GNC_PACK_VEC_OP(op) r.v = a.v op b.v;
+#else
+  struct Vec {
+    double x[W];
+    double& operator[](int i) noexcept { return x[i]; }
+    double operator[](int i) const noexcept { return x[i]; }
+  };
+#define TSE3GNC_PACK_VEC_OP(op) \
+  for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];
+#endif
+  Vec v;  ///< the lanes, v[i]
 
   Pack() noexcept = default;
-  Pack(double x) noexcept {  // NOLINT: implicit, as a double literal converts to the scalar type
+  TSE3GNC_PACK_INLINE Pack(double x) noexcept {  // NOLINT: implicit, as a double literal converts to S
     for (int i = 0; i < W; ++i) v[i] = x;
   }
-  double& operator[](int i) noexcept { return v[i]; }
-  double operator[](int i) const noexcept { return v[i]; }
+  double& operator[](int i) noexcept {
+    return reinterpret_cast<double*>(&v)[i];
+  }
+  double operator[](int i) const noexcept {
+    return v[i];
+  }
 
-#define TSE3GNC_PACK_OP(op)                                        \
-  friend Pack operator op(const Pack& a, const Pack& b) noexcept { \
-    Pack r;                                                        \
-    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];         \
-    return r;                                                      \
-  }                                                                \
-  Pack& operator op##=(const Pack& b) noexcept {                   \
-    for (int i = 0; i < W; ++i) v[i] = v[i] op b.v[i];             \
-    return *this;                                                  \
+#define TSE3GNC_PACK_OP(op)                                                            \
+  friend TSE3GNC_PACK_INLINE Pack operator op(const Pack& a, const Pack& b) noexcept { \
+    Pack r;                                                                            \
+    TSE3GNC_PACK_VEC_OP(op)                                                            \
+    return r;                                                                          \
+  }                                                                                    \
+  TSE3GNC_PACK_INLINE Pack& operator op##=(const Pack& b) noexcept {                   \
+    *this = *this op b;                                                                \
+    return *this;                                                                      \
   }
   TSE3GNC_PACK_OP(+)
   TSE3GNC_PACK_OP(-)
   TSE3GNC_PACK_OP(*)
   TSE3GNC_PACK_OP(/)
 #undef TSE3GNC_PACK_OP
-  friend Pack operator-(const Pack& a) noexcept {
+#undef TSE3GNC_PACK_VEC_OP
+  friend TSE3GNC_PACK_INLINE Pack operator-(const Pack& a) noexcept {
     Pack r;
+#if defined(__GNUC__)
+    r.v = -a.v;
+#else
     for (int i = 0; i < W; ++i) r.v[i] = -a.v[i];
+#endif
     return r;
   }
-  friend Pack operator+(const Pack& a) noexcept {
+  friend TSE3GNC_PACK_INLINE Pack operator+(const Pack& a) noexcept {
     return a;
   }
 
@@ -86,8 +139,24 @@ struct Pack {
 #undef TSE3GNC_PACK_CMP
 
   // Found by argument-dependent lookup from the templates' `using std::sqrt; sqrt(x)`.
-  friend Pack sqrt(const Pack& a) noexcept {
+  friend TSE3GNC_PACK_INLINE Pack sqrt(const Pack& a) noexcept {
     Pack r;
+#if defined(__GNUC__) && defined(__AVX__)
+    if constexpr (W == 4) {  // correctly rounded, as std::sqrt
+      r.v = reinterpret_cast<Vec>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a.v)));
+      return r;
+    }
+#elif defined(__GNUC__) && defined(__SSE2__)
+    if constexpr (W % 2 == 0) {  // two lanes per SSE2 register
+      for (int i = 0; i < W / 2; ++i) {
+        __m128d x;
+        std::memcpy(&x, reinterpret_cast<const char*>(&a.v) + 16 * i, 16);
+        x = _mm_sqrt_pd(x);
+        std::memcpy(reinterpret_cast<char*>(&r.v) + 16 * i, &x, 16);
+      }
+      return r;
+    }
+#endif
     for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
     return r;
   }
@@ -188,8 +257,15 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
   const P y = reduce_pio2(h, k);
   P sy, cy, sh, ch;
   sin_cos_kernel(y, sy, cy);
-  for (int i = 0; i < simd::kLanes; ++i)
-    sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh.v[i], ch.v[i]);
+  bool first = true;  // every lane in the first quadrant (k = 0: the angles below pi/2, the usual case)
+  for (int i = 0; i < simd::kLanes; ++i) first = first && k.v[i] == 0.0;
+  if (first) {
+    sh = sy;
+    ch = cy;
+  } else {
+    for (int i = 0; i < simd::kLanes; ++i)
+      sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh.v[i], ch.v[i]);
+  }
   const P sinch = sh / h;
   a = sinch * ch;
   b = sinch * sinch / 2;
