@@ -17,10 +17,12 @@
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "bindings.hpp"
 #include "common.hpp"
 #include "tse3gnc/lie/se3.hpp"
+#include "tse3gnc/simd/pack.hpp"
 
 namespace tse3gnc {
 namespace {
@@ -144,9 +146,13 @@ inline ssize_t first_non_finite(const double* p, ssize_t m) {
 /// kernel maps the elements before the first non-finite one (stopping at the first invalid one), and the
 /// outputs computed are checked for overflow. The error reported is that of the first failing element, as
 /// in one element-by-element pass (for one element: non-finite input, then invalid, then overflow).
-template <ssize_t... In, ssize_t... Out, class Kernel>
+/// With a pack_kernel(in, out) (and the element test valid(in) the kernel makes), runs of simd::kLanes valid
+/// elements are mapped by it, the lanes of a SIMD pack (simd/pack.hpp) each giving the kernel's result.
+template <ssize_t... In, ssize_t... Out, class Kernel, class PackKernel = std::nullptr_t,
+          class Valid = std::nullptr_t>
 py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssize_t, In...>,
-                     std::integer_sequence<ssize_t, Out...>, const char* invalid, Kernel kernel) {
+                     std::integer_sequence<ssize_t, Out...>, const char* invalid, Kernel kernel,
+                     PackKernel pack_kernel = nullptr, Valid valid = nullptr) {
   constexpr std::array<ssize_t, sizeof...(In)> tin{In...};
   constexpr std::array<ssize_t, sizeof...(Out)> tout{Out...};
   constexpr ssize_t isz = (In * ...), osz = (Out * ...);
@@ -160,6 +166,16 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
   auto run = [&]() noexcept {
     const ssize_t nf = first_non_finite(pi, n * isz) / isz;  // elements [0, nf) have finite inputs
     ssize_t k = 0;
+    if constexpr (!std::is_same_v<PackKernel, std::nullptr_t>) {
+      // simd::kLanes valid elements at a time; a block with an invalid element goes one by one below.
+      constexpr ssize_t W = simd::kLanes;
+      for (; k + W <= nf; k += W) {
+        bool ok = true;
+        for (ssize_t i = 0; i < W; ++i) ok = ok && valid(pi + (k + i) * isz);
+        if (!ok) break;
+        pack_kernel(pi + k * isz, po + k * osz);
+      }
+    }
     for (; k < nf; ++k)
       if (!kernel(pi + k * isz, po + k * osz)) break;
     const ssize_t ov = first_non_finite(po, k * osz) / osz;  // finite input, overflowed result
@@ -388,12 +404,28 @@ void bind_lie(py::module_ m) {
   m.def(
       "se3_log",
       [](py::handle T) {
-        return map_batch(T, "T", Dims<4, 4>{}, Dims<6>{}, kPoseForm, [](const double* a, double* o) {
-          if (!is_pose(a)) return false;
-          Eigen::Map<V6>{o} = se3::log_rt<double>(RotView(a, Eigen::OuterStride<4>()),
-                                                  TransView(a + 3, Eigen::InnerStride<4>()));
-          return true;
-        });
+        return map_batch(
+            T, "T", Dims<4, 4>{}, Dims<6>{}, kPoseForm,
+            [](const double* a, double* o) {
+              if (!is_pose(a)) return false;
+              Eigen::Map<V6>{o} = se3::log_rt<double>(RotView(a, Eigen::OuterStride<4>()),
+                                                      TransView(a + 3, Eigen::InnerStride<4>()));
+              return true;
+            },
+            [](const double* a, double* o) {  // simd::kLanes poses across the lanes of a pack
+              using P = simd::Pack<simd::kLanes>;
+              Mat3<P> R;
+              Vec3<P> t;
+              for (int l = 0; l < simd::kLanes; ++l)
+                for (int i = 0; i < 3; ++i) {
+                  for (int j = 0; j < 3; ++j) R(i, j).v[l] = a[16 * l + 4 * i + j];
+                  t(i).v[l] = a[16 * l + 4 * i + 3];
+                }
+              const Vec6<P> xi = se3::log_rt<P>(R, t);
+              for (int l = 0; l < simd::kLanes; ++l)
+                for (int i = 0; i < 6; ++i) o[6 * l + i] = xi(i).v[l];
+            },
+            [](const double* a) { return is_pose(a); });
       },
       py::arg("T"),
       doc("se3_log(T) -> (..., 6)\n\nxi = [Theta; rho] with exp(xi^) = T: Theta = log(R) (paper Eq. 5, 8, "

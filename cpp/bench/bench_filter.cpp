@@ -3,7 +3,8 @@
 // Prints  BENCH filter_<method>_<substeps>[_variant|_se3log] <us> us, and for the default configuration the
 // cost breakdown of one step (filter_parts_*): sigma-point generation (chol(P) and the 24 offsets), the
 // propagation of the 24 points (retraction and RKMK4; scalar and, where the model has the hook, batched),
-// their mean and covariance (24 lifts and the sums), the whole predict and the whole update.
+// their mean and covariance (24 lifts and the sums), the propagation and lifts batched together (what the
+// UKF uses), the whole predict and the whole update.
 // Usage: bench_filter [name-prefix [iteration-scale]]  (e.g. `bench_filter filter_rkmk4_1 0.05` under
 // callgrind).
 // GCC 12 with -march=native (AVX-512) reports a false maybe-uninitialized inside Eigen's 12x12 kernels.
@@ -136,6 +137,16 @@ void parts(const char* name, const Model& m0, Filter f, const std::vector<filter
                             bench::keep(xs[7].r(0));
                           },
                           iters(400), 5));
+  }
+  const State<double> xp0 = m.propagate(x, u, Vec12<double>::Zero(), 1.0, 0.1, st);
+  if constexpr (has_points<Model>::value) {  // propagation and lifts together, as the UKF uses them
+    Vec12<double> e[2 * N];
+    rep("prop_lift_batch", cpu_ns_per_call(
+                               [&] {
+                                 m.propagate_deviations(x, xi, 2 * N, u, 1.0, 0.1, xp0, e);
+                                 bench::keep(e[7](3));
+                               },
+                               iters(400), 5));
   }
   const State<double> xp = m.propagate(x, u, Vec12<double>::Zero(), 1.0, 0.1, st);
   rep("meancov", cpu_ns_per_call(

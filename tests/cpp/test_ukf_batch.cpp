@@ -196,6 +196,37 @@ TEST(UkfBatch, SinCosAccurateAndLaneExact) {
   EXPECT_EQ(differ, 0);
 }
 
+TEST(UkfBatch, PackLogIsLaneExact) {
+  // so3::log and se3::log of packs (the vectorised log_parts, simd/pack.hpp) against the double functions,
+  // lane by lane and bit for bit: random rotations, angles near 0 (the series lanes send the pack to the
+  // double path), near pi (every column of Shepperd's selection) and rotations a quarter turn apart.
+  using P = simd::Pack<simd::kLanes>;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  int differ = 0, lanes = 0;
+  for (int i = 0; i < 3000; ++i) {
+    Mat3<P> R;
+    Vec3<P> t;
+    for (int l = 0; l < simd::kLanes; ++l) {
+      Vec3<double> axis(g(rng), g(rng), g(rng));
+      axis.normalize();
+      const double r = u(rng);
+      const double angle = i % 5 == 0 ? 1e-9 * r : (i % 5 == 1 ? 3.14159265358979 - 1e-6 * r : 3.2 * r);
+      simd::set_lane(R, l, so3::exp<double>(Vec3<double>(angle * axis)));
+      simd::set_lane(t, l, Vec3<double>(g(rng), 100 * g(rng), g(rng)));
+    }
+    const Vec3<P> w = so3::log<P>(R);
+    const Vec6<P> xi = se3::log<P>(se3::Pose<P>{R, t});
+    for (int l = 0; l < simd::kLanes; ++l, ++lanes) {
+      const Mat3<double> Rl = simd::lane(R, l);
+      differ += !(so3::log<double>(Rl) == simd::lane(w, l));
+      differ += !(se3::log<double>(se3::Pose<double>{Rl, simd::lane(t, l)}) == simd::lane(xi, l));
+    }
+  }
+  EXPECT_EQ(differ, 0) << "of " << lanes << " lanes";
+}
+
 TEST(UkfBatch, NoHeapAllocation) {
   const Mat12<double> P0 = diag_var(0.05, 20, 0.02, 0.1), Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2),
                       Rn = diag_var(0.02, 5, 0.01, 0.05);

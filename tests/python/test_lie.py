@@ -212,6 +212,22 @@ def test_large_batch_releases_gil_and_matches():
     assert np.array_equal(lie.se3_log(T)[77], lie.se3_log(T[77]))
 
 
+def test_se3_log_packs_equal_elements_at_edge_angles():
+    # se3_log maps simd::kLanes poses at a time (bindings/lie.cpp): bit for bit the one-pose result at the
+    # edge angles (series near 0, Shepperd's other columns near pi); an invalid pose inside a block is the
+    # one reported.
+    gen = rng()
+    axes = gen.normal(size=(40, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    angles = np.concatenate([np.full(10, 1e-9), np.full(10, np.pi - 1e-7), gen.uniform(0, np.pi, 20)])
+    xi = np.concatenate([axes * angles[:, None], 10 * gen.normal(size=(40, 3))], axis=1)
+    T = lie.se3_exp(xi)
+    assert np.array_equal(lie.se3_log(T), np.array([lie.se3_log(t) for t in T]))
+    T[6, 0, 0] += 1e-3
+    with pytest.raises(ValueError, match=r"argument 'T' must be .*index \(6,\)"):
+        lie.se3_log(T)
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Validation: errors name the argument
 

@@ -13,8 +13,9 @@
 //   Vec<M>   predict_measurement(const State& x) const;                    h(x)
 //   Vec<M>   residual(const Vec<M>& z_meas, const Vec<M>& z_pred) const;   z_meas (-) z_pred
 // and, optionally, for the UKF (detected; a model without them takes the scalar loops):
-//   Status   propagate_points(const State& x, const Vec<N>* xi, int count, const Input& u, Scalar t,
-//                             Scalar dt, State* y) const;   y_k = f(phi(x, xi_k), u, 0), k < count
+//   Status   propagate_deviations(const State& x, const Vec<N>* xi, int count, const Input& u, Scalar t,
+//                                 Scalar dt, const State& x_hat, Vec<N>* e) const;
+//                                 // e_k = phi^-1(x_hat, f(phi(x, xi_k), u, 0)), k < count
 //   void     measurement_deviations(const State& x, const Vec<N>* xi, int count, const Vec<M>& z0,
 //                                   Vec<M>* y) const;       y_k = residual(h(phi(x, xi_k)), z0)
 //            (both may work in SIMD batches, lane for lane the scalar operations: tse3_model.hpp)
@@ -88,12 +89,13 @@ TSE3GNC_DETECT(has_ekf_measurement_jacobian,
                ekf_measurement_jacobian(std::declval<const T&>(), std::declval<const typename T::State&>()))
 
 // The UKF's optional hooks (ukf.hpp).
-TSE3GNC_DETECT(has_propagate_points,
-               std::declval<const T&>().propagate_points(
+TSE3GNC_DETECT(has_propagate_deviations,
+               std::declval<const T&>().propagate_deviations(
                    std::declval<const typename T::State&>(),
                    std::declval<const Eigen::Matrix<typename T::Scalar, T::N, 1>*>(), 0,
                    std::declval<const typename T::Input&>(), std::declval<typename T::Scalar>(),
-                   std::declval<typename T::Scalar>(), std::declval<typename T::State*>()))
+                   std::declval<typename T::Scalar>(), std::declval<const typename T::State&>(),
+                   std::declval<Eigen::Matrix<typename T::Scalar, T::N, 1>*>()))
 TSE3GNC_DETECT(has_measurement_deviations,
                std::declval<const T&>().measurement_deviations(
                    std::declval<const typename T::State&>(),

@@ -34,8 +34,8 @@ inline State<S> tse3_retract(const State<S>& x, const Vec12<S>& xi) noexcept {
 /// phi^-1(x_hat, x) = [log(g_hat^-1 g); V - V_hat].
 template <class S>
 inline Vec12<S> tse3_lift(const State<S>& x_hat, const State<S>& x) noexcept {
-  const Mat3<S> Rt = x_hat.R.transpose();
-  const se3::Pose<S> d{Rt * x.R, Rt * (x.r - x_hat.r)};
+  // R_hat^T R and R_hat^T (r - r_hat) in a fixed order: the batched lanes equal it (fixed_order.hpp).
+  const se3::Pose<S> d{fixed_order::tmul33(x_hat.R, x.R), fixed_order::tmul(x_hat.R, Vec3<S>(x.r - x_hat.r))};
   Vec12<S> e;
   e.template head<6>() = se3::log<S>(d);
   e.template segment<3>(6) = x.omega - x_hat.omega;
@@ -76,40 +76,48 @@ struct Tse3Model {
     return tse3_retract<S>(y, w);
   }
 
-  /// Optional hook (ukf.hpp): y_k = f(phi(x, xi_k), u, 0) for k < count, the UKF's state sigma points.
-  /// With RKMK4 and a field that has a pack form (dynamics/propagate_batch.hpp) they are propagated
-  /// simd::kLanes at a time through the same templates, lane for lane the scalar operations; otherwise,
-  /// or with `batched = false`, one at a time. The first failing status is returned.
+  /// y_k = f(phi(x, xi_k), u, 0) for k < count (the UKF's state sigma points propagated). With RKMK4 and a
+  /// field that has a pack form (dynamics/propagate_batch.hpp) they are propagated simd::kLanes at a time
+  /// through the same templates, lane for lane the scalar operations; otherwise, or with `batched = false`,
+  /// one at a time. The first failing status is returned.
   Status propagate_points(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt,
                           State* y) const noexcept {
-    constexpr int W = simd::kLanes;
-    if constexpr (std::is_same_v<S, double> && dynamics::BatchField<W, Field>::exists) {
-      dynamics::BatchDynamics<W, Field> d;
-      if (batched) d.make(method, body, field);
-      if (d.ok) {
-        using P = simd::Pack<W>;
-        const tse3gnc::State<P> xb{x.R.template cast<P>(), x.r.template cast<P>(), x.omega.template cast<P>(),
-                                   x.v.template cast<P>()};
-        for (int k0 = 0; k0 < count; k0 += W) {
-          Vec12<P> xib;
-          for (int i = 0; i < W; ++i)
-            simd::set_lane(xib, i, k0 + i < count ? xi[k0 + i] : Vec12<S>::Zero().eval());
-          // The noise w = 0 of propagate() is an exact identity (exp(0) = I), so it is not applied.
-          tse3gnc::State<P> xs = tse3_retract<P>(xb, xib);
-          const Status st = dynamics::propagate_batch<W>(d, spin_rate, t, u, dt, substeps, xs);
-          if (st != Status::ok) return st;
-          State lanes[W];
-          dynamics::scatter<W>(xs, lanes);
-          for (int i = 0; i < W && k0 + i < count; ++i) y[k0 + i] = lanes[i];
-        }
-        return Status::ok;
-      }
+    Status st = Status::ok;
+    if (in_packs(x, xi, count, u, t, dt, st, [&](int k0, const tse3gnc::State<simd::Pack<simd::kLanes>>& xs) {
+          State lanes[simd::kLanes];
+          dynamics::scatter<simd::kLanes>(xs, lanes);
+          for (int i = 0; i < simd::kLanes && k0 + i < count; ++i) y[k0 + i] = lanes[i];
+        }))
+      return st;
+    const Vec12<S> w0 = Vec12<S>::Zero();
+    for (int k = 0; k < count; ++k) {
+      y[k] = propagate(retract(x, xi[k]), u, w0, t, dt, st);
+      if (st != Status::ok) return st;
+    }
+    return Status::ok;
+  }
+
+  /// Optional hook (ukf.hpp): e_k = phi^-1(x_hat, f(phi(x, xi_k), u, 0)) for k < count, the deviations of
+  /// the propagated sigma points from the predicted mean, formed in the packs of propagate_points (the
+  /// lift lane for lane the scalar operations) or one at a time as propagate_points.
+  Status propagate_deviations(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt,
+                              const State& x_hat, Vec12<S>* e) const noexcept {
+    Status st = Status::ok;
+    if constexpr (std::is_same_v<S, double>) {
+      using P = simd::Pack<simd::kLanes>;
+      const tse3gnc::State<P> hb{x_hat.R.template cast<P>(), x_hat.r.template cast<P>(),
+                                 x_hat.omega.template cast<P>(), x_hat.v.template cast<P>()};
+      if (in_packs(x, xi, count, u, t, dt, st, [&](int k0, const tse3gnc::State<P>& xs) {
+            const Vec12<P> eb = tse3_lift<P>(hb, xs);
+            for (int i = 0; i < simd::kLanes && k0 + i < count; ++i) e[k0 + i] = simd::lane(eb, i);
+          }))
+        return st;
     }
     const Vec12<S> w0 = Vec12<S>::Zero();
     for (int k = 0; k < count; ++k) {
-      Status st = Status::ok;
-      y[k] = propagate(retract(x, xi[k]), u, w0, t, dt, st);
+      const State y = propagate(retract(x, xi[k]), u, w0, t, dt, st);
       if (st != Status::ok) return st;
+      e[k] = lift(x_hat, y);
     }
     return Status::ok;
   }
@@ -148,6 +156,40 @@ struct Tse3Model {
   }
   Vec12<S> residual(const Vec12<S>& z_meas, const Vec12<S>& z_pred) const noexcept {
     return filter::residual<S>(measurement, z_meas, z_pred);
+  }
+
+ private:
+  /// The batched path of propagate_points and propagate_deviations: f(phi(x, xi_k), u, 0) in packs of
+  /// simd::kLanes (the last one padded with xi = 0), each handed to out(k0, pack). False (nothing done) if
+  /// it does not apply (not double, `batched` off, not RKMK4, a field without a pack form); else true, with
+  /// st the first failing status.
+  template <class Out>
+  bool in_packs(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt, Status& st,
+                Out&& out) const noexcept {
+    constexpr int W = simd::kLanes;
+    if constexpr (std::is_same_v<S, double> && dynamics::BatchField<W, Field>::exists) {
+      dynamics::BatchDynamics<W, Field> d;
+      if (batched) d.make(method, body, field);
+      if (!d.ok) return false;
+      using P = simd::Pack<W>;
+      const tse3gnc::State<P> xb{x.R.template cast<P>(), x.r.template cast<P>(), x.omega.template cast<P>(),
+                                 x.v.template cast<P>()};
+      for (int k0 = 0; k0 < count; k0 += W) {
+        Vec12<P> xib;
+        for (int i = 0; i < W; ++i)
+          simd::set_lane(xib, i, k0 + i < count ? xi[k0 + i] : Vec12<S>::Zero().eval());
+        // The noise w = 0 of propagate() is an exact identity (exp(0) = I), so it is not applied.
+        tse3gnc::State<P> xs = tse3_retract<P>(xb, xib);
+        st = dynamics::propagate_batch<W>(d, spin_rate, t, u, dt, substeps, xs);
+        if (st != Status::ok) return true;
+        out(k0, xs);
+      }
+      st = Status::ok;
+      return true;
+    } else {
+      (void)x, (void)xi, (void)count, (void)u, (void)t, (void)dt, (void)st, (void)out;
+      return false;
+    }
   }
 };
 

@@ -108,23 +108,26 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
     if (!factor(P_, L)) return Status::rejected;  // cannot happen: P is kept PD
     // The 2N points in the order j = 0, 1, ..., each with the sign -, +.
     VecN xi[2 * N];
-    State xs[2 * N];
     for (int j = 0; j < N; ++j) {
       xi[2 * j] = (S(-1) * wd_.sqrt_n_lambda) * L.col(j);
       xi[2 * j + 1] = (S(1) * wd_.sqrt_n_lambda) * L.col(j);
     }
-    if constexpr (contract::has_propagate_points<Model>::value) {
-      // The model propagates them all at once (batched, tse3_model.hpp): f(phi(x, xi_k), u, 0).
-      if (model_.propagate_points(x_, xi, 2 * N, u, t_, dt, xs) != Status::ok) return Status::rejected;
+    // Their deviations e_k = phi^-1(x_pred, f(phi(x, xi_k), u, 0)) as the columns of E: the sums of Eq. 44
+    // are E 1 and E E^T.
+    Eigen::Matrix<S, N, 2 * N> E;
+    if constexpr (contract::has_propagate_deviations<Model>::value) {
+      // The model forms them all at once (batched, tse3_model.hpp).
+      VecN e[2 * N];
+      if (model_.propagate_deviations(x_, xi, 2 * N, u, t_, dt, x_pred, e) != Status::ok)
+        return Status::rejected;
+      for (int k = 0; k < 2 * N; ++k) E.col(k) = e[k];
     } else {
       for (int k = 0; k < 2 * N; ++k) {
-        xs[k] = model_.propagate(model_.retract(x_, xi[k]), u, w0, t_, dt, st);
+        const State xs = model_.propagate(model_.retract(x_, xi[k]), u, w0, t_, dt, st);
         if (st != Status::ok) return Status::rejected;
+        E.col(k) = model_.lift(x_pred, xs);
       }
     }
-    // Their deviations as the columns of E: the sums of Eq. 44 are E 1 and E E^T (one fixed-size product).
-    Eigen::Matrix<S, N, 2 * N> E;
-    for (int k = 0; k < 2 * N; ++k) E.col(k) = model_.lift(x_pred, xs[k]);
     VecN mean = wd_.wj * E.rowwise().sum();
     MatN P1 = sum_outer<S, N, N, 2 * N>(E, E);  // E E^T (covariance.hpp)
     P1 = wd_.wj * P1 + wd_.mean_term(N) * (mean * mean.transpose());

@@ -94,7 +94,7 @@ inline void log_parts(const M& R, Vec3<S>& v, S& s, S& e) noexcept {
   const S w = abs(q(0));
   const S sign = q(0) < 0 ? S(-1) : S(1);
   v = sign * q.template tail<3>();
-  const S n2 = v.squaredNorm();
+  const S n2 = fixed_order::squared_norm(v);  // one order for every scalar (the SIMD packs' log_parts)
   const S w2 = w * w;
   if (n2 < static_cast<S>(tol::series_switch<S>::log * tol::series_switch<S>::log) * w2) {
     // atan2(n, w)/n = (1/w)(1 - x^2/3 + ...), x = n/w < 1e-8: the next term is below 1e-32.

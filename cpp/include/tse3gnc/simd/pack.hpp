@@ -56,7 +56,11 @@ struct VectorOf<2> {
 };
 template <>
 struct VectorOf<4> {
+#if defined(__AVX__)
   typedef double type __attribute__((vector_size(32)));
+#else  // two SSE2 registers: 16-byte alignment, so a pack passed by value keeps the pre-GCC-4.6 ABI (no note)
+  typedef double type __attribute__((vector_size(32), aligned(16)));
+#endif
 };
 template <>
 struct VectorOf<8> {
@@ -281,29 +285,91 @@ inline simd::Pack<simd::kLanes> coeff_c1<simd::Pack<simd::kLanes>>(simd::Pack<si
 
 }  // namespace tse3gnc::lie_detail
 
-// The SO(3) log's quaternion selection and small-angle branch, lane by lane (each lane calls the double
-// function, so every lane gives the scalar result exactly).
+// The SO(3) log across the lanes: the double log_parts (so3.hpp) with every branch a per-lane select, the
+// same operations in the same order, so every lane gives the scalar result exactly (tested in
+// test_ukf_batch.cpp). A lane in the small-angle series range sends the whole pack to the double function
+// lane by lane.
 namespace tse3gnc::so3::detail {
+template <int W, bool kSe3>
+inline void pack_log_parts(const Mat3<simd::Pack<W>>& R, Vec3<simd::Pack<W>>& v, simd::Pack<W>& s,
+                           simd::Pack<W>& e) noexcept {
+  using P = simd::Pack<W>;
+  using simd::select;
+  // scaled_quaternion: the column with the largest diagonal entry of 4 q q^T (the first on ties).
+  const P r00 = R(0, 0), r11 = R(1, 1), r22 = R(2, 2);
+  const P d0 = 1 + r00 + r11 + r22, d1 = 1 + r00 - r11 - r22, d2 = 1 - r00 + r11 - r22,
+          d3 = 1 - r00 - r11 + r22;
+  const P s0 = R(2, 1) - R(1, 2), s1 = R(0, 2) - R(2, 0), s2 = R(1, 0) - R(0, 1);
+  const P p0 = R(0, 1) + R(1, 0), p1 = R(0, 2) + R(2, 0), p2 = R(1, 2) + R(2, 1);
+  P c0 = d0, c1 = s0, c2 = s1, c3 = s2, dk = d0;
+  const auto b1 = d1 > dk;
+  c0 = select(b1, s0, c0), c1 = select(b1, d1, c1), c2 = select(b1, p0, c2), c3 = select(b1, p1, c3);
+  dk = select(b1, d1, dk);
+  const auto b2 = d2 > dk;
+  c0 = select(b2, s1, c0), c1 = select(b2, p0, c1), c2 = select(b2, d2, c2), c3 = select(b2, p2, c3);
+  dk = select(b2, d2, dk);
+  const auto b3 = d3 > dk;
+  c0 = select(b3, s2, c0), c1 = select(b3, p1, c1), c2 = select(b3, p2, c2), c3 = select(b3, d3, c3);
+  // log_parts
+  const P w = abs(c0);
+  const P sign = select(c0 < P(0.0), P(-1.0), P(1.0));
+  v = Vec3<P>(sign * c1, sign * c2, sign * c3);
+  const P n2 = fixed_order::squared_norm(v);
+  const P w2 = w * w;
+  const P lim = P(tol::series_switch<double>::log * tol::series_switch<double>::log) * w2;
+  bool closed = true;
+  for (int i = 0; i < W; ++i) closed = closed && !(n2.v[i] < lim.v[i]);
+  if (!closed) {
+    for (int i = 0; i < W; ++i) {
+      Vec3<double> vi;
+      log_parts<double, kSe3>(simd::lane(R, i), vi, s.v[i], e.v[i]);
+      simd::set_lane(v, i, vi);
+    }
+    return;
+  }
+  const P n = sqrt(n2);
+  // lie_detail::atan2_pos(n, w), the octant's offset and tangent by selects.
+  const auto swap = n > w;
+  const P a = select(swap, w, n), b = select(swap, n, w);
+  const auto m1 = a > P(static_cast<double>(0.19891236737965800691L)) * b;
+  const auto m2 = a > P(static_cast<double>(0.66817863791929891999L)) * b;
+  const P c = select(m2, P(1.0), select(m1, P(static_cast<double>(0.41421356237309504880L)), P(0.0)));
+  constexpr double pi8 = static_cast<double>(0.39269908169872415481L);
+  const P off = select(m2, P(2.0 * pi8), select(m1, P(1.0 * pi8), P(0.0 * pi8)));
+  const P u = (a - c * b) / (b + c * a);
+  const P z = u * u, z2 = z * z, z4 = z2 * z2;
+  const P k0 = static_cast<double>(0.9999999999999999906233519L),
+          k1 = static_cast<double>(-0.3333333333333029906543887L),
+          k2 = static_cast<double>(0.199999999983872750647871L),
+          k3 = static_cast<double>(-0.1428571395873970617610825L),
+          k4 = static_cast<double>(0.1111107849632789763618881L),
+          k5 = static_cast<double>(-0.09089137172696542708287215L),
+          k6 = static_cast<double>(0.07638668630871697120227651L),
+          k7 = static_cast<double>(-0.05809091408818539379945286L);
+  const P poly = ((k0 + k1 * z) + (k2 + k3 * z) * z2) + ((k4 + k5 * z) + (k6 + k7 * z) * z2) * z4;
+  const P r = off + u * poly;
+  const P h = select(swap, P(static_cast<double>(1.57079632679489661923L)) - r, r);
+  const P inv_n = 1 / n;
+  s = 2 * h * inv_n;
+  if (kSe3) {
+    const P t2 = 4 * h * h;
+    e = select(t2 < P(tol::series_switch<double>::jacinv * tol::series_switch<double>::jacinv),
+               lie_detail::horner(t2, lie_detail::kDinv) * (s * s), (1 - h * w * inv_n) * (inv_n * inv_n));
+  }
+}
+
 template <>
 inline void log_parts<simd::Pack<simd::kLanes>, false>(const Mat3<simd::Pack<simd::kLanes>>& R,
                                                        Vec3<simd::Pack<simd::kLanes>>& v,
                                                        simd::Pack<simd::kLanes>& s,
                                                        simd::Pack<simd::kLanes>& e) noexcept {
-  for (int i = 0; i < simd::kLanes; ++i) {
-    Vec3<double> vi;
-    log_parts<double, false>(simd::lane(R, i), vi, s.v[i], e.v[i]);
-    simd::set_lane(v, i, vi);
-  }
+  pack_log_parts<simd::kLanes, false>(R, v, s, e);
 }
 template <>
 inline void log_parts<simd::Pack<simd::kLanes>, true>(const Mat3<simd::Pack<simd::kLanes>>& R,
                                                       Vec3<simd::Pack<simd::kLanes>>& v,
                                                       simd::Pack<simd::kLanes>& s,
                                                       simd::Pack<simd::kLanes>& e) noexcept {
-  for (int i = 0; i < simd::kLanes; ++i) {
-    Vec3<double> vi;
-    log_parts<double, true>(simd::lane(R, i), vi, s.v[i], e.v[i]);
-    simd::set_lane(v, i, vi);
-  }
+  pack_log_parts<simd::kLanes, true>(R, v, s, e);
 }
 }  // namespace tse3gnc::so3::detail
