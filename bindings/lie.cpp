@@ -146,6 +146,15 @@ inline ssize_t first_non_finite(const double* p, ssize_t m) {
 /// kernel maps the elements before the first non-finite one (stopping at the first invalid one), and the
 /// outputs computed are checked for overflow. The error reported is that of the first failing element, as
 /// in one element-by-element pass (for one element: non-finite input, then invalid, then overflow).
+/// The SIMD packs give the double kernel's result bit for bit where the compiler does not fuse a * b + c
+/// (the default module, no -march): with FMA contraction it may fuse differently in the two paths, and a
+/// batch must equal its elements, so the pack kernels are used only without it.
+#if defined(__FP_FAST_FMA)
+constexpr bool kPackExact = false;
+#else
+constexpr bool kPackExact = true;
+#endif
+
 /// With a pack_kernel(in, out) (and the element test valid(in) the kernel makes), runs of simd::kLanes valid
 /// elements are mapped by it, the lanes of a SIMD pack (simd/pack.hpp) each giving the kernel's result.
 template <ssize_t... In, ssize_t... Out, class Kernel, class PackKernel = std::nullptr_t,
@@ -153,6 +162,8 @@ template <ssize_t... In, ssize_t... Out, class Kernel, class PackKernel = std::n
 py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssize_t, In...>,
                      std::integer_sequence<ssize_t, Out...>, const char* invalid, Kernel kernel,
                      PackKernel pack_kernel = nullptr, Valid valid = nullptr) {
+  (void)pack_kernel;
+  (void)valid;
   constexpr std::array<ssize_t, sizeof...(In)> tin{In...};
   constexpr std::array<ssize_t, sizeof...(Out)> tout{Out...};
   constexpr ssize_t isz = (In * ...), osz = (Out * ...);
@@ -166,7 +177,7 @@ py::object map_batch(py::handle obj, const char* name, std::integer_sequence<ssi
   auto run = [&]() noexcept {
     const ssize_t nf = first_non_finite(pi, n * isz) / isz;  // elements [0, nf) have finite inputs
     ssize_t k = 0;
-    if constexpr (!std::is_same_v<PackKernel, std::nullptr_t>) {
+    if constexpr (!std::is_same_v<PackKernel, std::nullptr_t> && kPackExact) {
       // simd::kLanes valid elements at a time; a block with an invalid element goes one by one below.
       constexpr ssize_t W = simd::kLanes;
       for (; k + W <= nf; k += W) {

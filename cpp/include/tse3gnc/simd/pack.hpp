@@ -251,7 +251,7 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
   bool closed = true;
   for (int i = 0; i < simd::kLanes; ++i) closed = closed && !(t2.v[i] < lo) && t2.v[i] <= hi;
   if (!closed) {  // a lane in the series range or beyond the reduction's: each lane as the scalar
-    for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a.v[i], b.v[i]);
+    for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a[i], b[i]);
     return;
   }
   // The double closed form of sinc_cosc and sin_cos, across the lanes.
@@ -268,7 +268,7 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
     ch = cy;
   } else {
     for (int i = 0; i < simd::kLanes; ++i)
-      sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh.v[i], ch.v[i]);
+      sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh[i], ch[i]);
   }
   const P sinch = sh / h;
   a = sinch * ch;
@@ -322,7 +322,7 @@ inline void pack_log_parts(const Mat3<simd::Pack<W>>& R, Vec3<simd::Pack<W>>& v,
   if (!closed) {
     for (int i = 0; i < W; ++i) {
       Vec3<double> vi;
-      log_parts<double, kSe3>(simd::lane(R, i), vi, s.v[i], e.v[i]);
+      log_parts<double, kSe3>(simd::lane(R, i), vi, s[i], e[i]);
       simd::set_lane(v, i, vi);
     }
     return;
