@@ -83,12 +83,15 @@ struct Tse3Model {
   Status propagate_points(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt,
                           State* y) const noexcept {
     Status st = Status::ok;
-    if (in_packs(x, xi, count, u, t, dt, st, [&](int k0, const tse3gnc::State<simd::Pack<simd::kLanes>>& xs) {
-          State lanes[simd::kLanes];
-          dynamics::scatter<simd::kLanes>(xs, lanes);
-          for (int i = 0; i < simd::kLanes && k0 + i < count; ++i) y[k0 + i] = lanes[i];
-        }))
-      return st;
+    if constexpr (std::is_same_v<S, double>) {
+      if (in_packs(x, xi, count, u, t, dt, st,
+                   [&](int k0, const tse3gnc::State<simd::Pack<simd::kLanes>>& xs) {
+                     State lanes[simd::kLanes];
+                     dynamics::scatter<simd::kLanes>(xs, lanes);
+                     for (int i = 0; i < simd::kLanes && k0 + i < count; ++i) y[k0 + i] = lanes[i];
+                   }))
+        return st;
+    }
     const Vec12<S> w0 = Vec12<S>::Zero();
     for (int k = 0; k < count; ++k) {
       y[k] = propagate(retract(x, xi[k]), u, w0, t, dt, st);
