@@ -8,9 +8,9 @@
 // Comparisons give a Mask; a Mask converts to bool as "every lane true", which is the right meaning for
 // the guards of the step functions (`if (!(dt > 0)) fail`, `if (!isfinite(x)) fail`, `if (f.inside(r))
 // fail` all fail when any lane fails). A branch that selects between two formulas must be taken per lane:
-// the coefficient functions of lie/series.hpp that branch are specialized for packs below (each lane calls
-// the scalar function), and the transcendental functions apply the scalar library function lane by lane.
-// Only the arithmetic, sqrt and the comparisons run across the lanes.
+// the coefficient functions of lie/series.hpp that branch and the SO(3) log's selection are specialized for
+// packs below (across the lanes with per-lane selects where every lane takes the closed form, else each
+// lane calls the scalar function), and std::sin/cos/abs apply the scalar library function lane by lane.
 #pragma once
 
 #include <Eigen/Core>
