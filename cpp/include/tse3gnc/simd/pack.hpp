@@ -8,14 +8,18 @@
 // Comparisons give a Mask; a Mask converts to bool as "every lane true", which is the right meaning for
 // the guards of the step functions (`if (!(dt > 0)) fail`, `if (!isfinite(x)) fail`, `if (f.inside(r))
 // fail` all fail when any lane fails). A branch that selects between two formulas must be taken per lane:
-// the coefficient functions of lie/series.hpp that branch are specialized for packs below (each lane calls
-// the scalar function), and the transcendental functions apply the scalar library function lane by lane.
-// Only the arithmetic, sqrt and the comparisons run across the lanes.
+// the coefficient functions of lie/series.hpp that branch and the SO(3) log's selection are specialized for
+// packs below (across the lanes with per-lane selects where every lane takes the closed form, else each
+// lane calls the scalar function), and std::sin/cos/abs apply the scalar library function lane by lane.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#if defined(__GNUC__) && (defined(__SSE2__) || defined(__AVX__))
+#include <immintrin.h>
+#endif
 
 #include "tse3gnc/lie/series.hpp"
 #include "tse3gnc/lie/so3.hpp"
@@ -36,38 +40,91 @@ struct Mask {
   }
 };
 
+#if defined(__GNUC__)
+#define TSE3GNC_PACK_INLINE inline __attribute__((always_inline))
+#else
+#define TSE3GNC_PACK_INLINE inline
+#endif
+
+#if defined(__GNUC__)
+/// A GCC/Clang vector of W doubles (the attribute needs a literal size, hence one specialization per W).
+template <int W>
+struct VectorOf;
+template <>
+struct VectorOf<2> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct VectorOf<4> {
+#if defined(__AVX__)
+  typedef double type __attribute__((vector_size(32)));
+#else  // two SSE2 registers: 16-byte alignment, so a pack passed by value keeps the pre-GCC-4.6 ABI (no note)
+  typedef double type __attribute__((vector_size(32), aligned(16)));
+#endif
+};
+template <>
+struct VectorOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+#endif
+
 template <int W>
 struct Pack {
-  double v[W];
+#if defined(__GNUC__)
+  /// A GCC/Clang vector of W doubles: one register of a target with W-wide vectors (AVX: 4), otherwise
+  /// lowered by the compiler to narrower registers (two SSE2 registers under -march=x86-64) with the same
+  /// lane-wise IEEE operations. Inside a struct it keeps the ordinary x86-64 calling convention (no -Wpsabi
+  /// warning without AVX).
+  using Vec = typename VectorOf<W>::type;
+#define TSE3GNC_PACK_VEC_OP(op) r.v = a.v op b.v;
+#else
+  struct Vec {
+    double x[W];
+    double& operator[](int i) noexcept { return x[i]; }
+    double operator[](int i) const noexcept { return x[i]; }
+  };
+#define TSE3GNC_PACK_VEC_OP(op) \
+  for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];
+#endif
+  Vec v;  ///< the lanes, v[i]
 
   Pack() noexcept = default;
-  Pack(double x) noexcept {  // NOLINT: implicit, as a double literal converts to the scalar type
+  TSE3GNC_PACK_INLINE Pack(double x) noexcept {  // NOLINT: implicit, as a double literal converts to S
     for (int i = 0; i < W; ++i) v[i] = x;
   }
-  double& operator[](int i) noexcept { return v[i]; }
-  double operator[](int i) const noexcept { return v[i]; }
+  double& operator[](int i) noexcept {
+    return reinterpret_cast<double*>(&v)[i];
+  }
+  double operator[](int i) const noexcept {
+    return v[i];
+  }
 
-#define TSE3GNC_PACK_OP(op)                                        \
-  friend Pack operator op(const Pack& a, const Pack& b) noexcept { \
-    Pack r;                                                        \
-    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];         \
-    return r;                                                      \
-  }                                                                \
-  Pack& operator op##=(const Pack& b) noexcept {                   \
-    for (int i = 0; i < W; ++i) v[i] = v[i] op b.v[i];             \
-    return *this;                                                  \
+#define TSE3GNC_PACK_OP(op)                                                            \
+  friend TSE3GNC_PACK_INLINE Pack operator op(const Pack& a, const Pack& b) noexcept { \
+    Pack r;                                                                            \
+    TSE3GNC_PACK_VEC_OP(op)                                                            \
+    return r;                                                                          \
+  }                                                                                    \
+  TSE3GNC_PACK_INLINE Pack& operator op##=(const Pack& b) noexcept {                   \
+    *this = *this op b;                                                                \
+    return *this;                                                                      \
   }
   TSE3GNC_PACK_OP(+)
   TSE3GNC_PACK_OP(-)
   TSE3GNC_PACK_OP(*)
   TSE3GNC_PACK_OP(/)
 #undef TSE3GNC_PACK_OP
-  friend Pack operator-(const Pack& a) noexcept {
+#undef TSE3GNC_PACK_VEC_OP
+  friend TSE3GNC_PACK_INLINE Pack operator-(const Pack& a) noexcept {
     Pack r;
+#if defined(__GNUC__)
+    r.v = -a.v;
+#else
     for (int i = 0; i < W; ++i) r.v[i] = -a.v[i];
+#endif
     return r;
   }
-  friend Pack operator+(const Pack& a) noexcept {
+  friend TSE3GNC_PACK_INLINE Pack operator+(const Pack& a) noexcept {
     return a;
   }
 
@@ -86,8 +143,24 @@ struct Pack {
 #undef TSE3GNC_PACK_CMP
 
   // Found by argument-dependent lookup from the templates' `using std::sqrt; sqrt(x)`.
-  friend Pack sqrt(const Pack& a) noexcept {
+  friend TSE3GNC_PACK_INLINE Pack sqrt(const Pack& a) noexcept {
     Pack r;
+#if defined(__GNUC__) && defined(__AVX__)
+    if constexpr (W == 4) {  // correctly rounded, as std::sqrt
+      r.v = reinterpret_cast<Vec>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a.v)));
+      return r;
+    }
+#elif defined(__GNUC__) && defined(__SSE2__)
+    if constexpr (W % 2 == 0) {  // two lanes per SSE2 register
+      for (int i = 0; i < W / 2; ++i) {
+        __m128d x;
+        std::memcpy(&x, reinterpret_cast<const char*>(&a.v) + 16 * i, 16);
+        x = _mm_sqrt_pd(x);
+        std::memcpy(reinterpret_cast<char*>(&r.v) + 16 * i, &x, 16);
+      }
+      return r;
+    }
+#endif
     for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
     return r;
   }
@@ -178,7 +251,7 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
   bool closed = true;
   for (int i = 0; i < simd::kLanes; ++i) closed = closed && !(t2.v[i] < lo) && t2.v[i] <= hi;
   if (!closed) {  // a lane in the series range or beyond the reduction's: each lane as the scalar
-    for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a.v[i], b.v[i]);
+    for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a[i], b[i]);
     return;
   }
   // The double closed form of sinc_cosc and sin_cos, across the lanes.
@@ -188,8 +261,15 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
   const P y = reduce_pio2(h, k);
   P sy, cy, sh, ch;
   sin_cos_kernel(y, sy, cy);
-  for (int i = 0; i < simd::kLanes; ++i)
-    sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh.v[i], ch.v[i]);
+  bool first = true;  // every lane in the first quadrant (k = 0: the angles below pi/2, the usual case)
+  for (int i = 0; i < simd::kLanes; ++i) first = first && k.v[i] == 0.0;
+  if (first) {
+    sh = sy;
+    ch = cy;
+  } else {
+    for (int i = 0; i < simd::kLanes; ++i)
+      sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh[i], ch[i]);
+  }
   const P sinch = sh / h;
   a = sinch * ch;
   b = sinch * sinch / 2;
@@ -205,29 +285,91 @@ inline simd::Pack<simd::kLanes> coeff_c1<simd::Pack<simd::kLanes>>(simd::Pack<si
 
 }  // namespace tse3gnc::lie_detail
 
-// The SO(3) log's quaternion selection and small-angle branch, lane by lane (each lane calls the double
-// function, so every lane gives the scalar result exactly).
+// The SO(3) log across the lanes: the double log_parts (so3.hpp) with every branch a per-lane select, the
+// same operations in the same order, so every lane gives the scalar result exactly (tested in
+// test_ukf_batch.cpp). A lane in the small-angle series range sends the whole pack to the double function
+// lane by lane.
 namespace tse3gnc::so3::detail {
+template <int W, bool kSe3>
+inline void pack_log_parts(const Mat3<simd::Pack<W>>& R, Vec3<simd::Pack<W>>& v, simd::Pack<W>& s,
+                           simd::Pack<W>& e) noexcept {
+  using P = simd::Pack<W>;
+  using simd::select;
+  // scaled_quaternion: the column with the largest diagonal entry of 4 q q^T (the first on ties).
+  const P r00 = R(0, 0), r11 = R(1, 1), r22 = R(2, 2);
+  const P d0 = 1 + r00 + r11 + r22, d1 = 1 + r00 - r11 - r22, d2 = 1 - r00 + r11 - r22,
+          d3 = 1 - r00 - r11 + r22;
+  const P s0 = R(2, 1) - R(1, 2), s1 = R(0, 2) - R(2, 0), s2 = R(1, 0) - R(0, 1);
+  const P p0 = R(0, 1) + R(1, 0), p1 = R(0, 2) + R(2, 0), p2 = R(1, 2) + R(2, 1);
+  P c0 = d0, c1 = s0, c2 = s1, c3 = s2, dk = d0;
+  const auto b1 = d1 > dk;
+  c0 = select(b1, s0, c0), c1 = select(b1, d1, c1), c2 = select(b1, p0, c2), c3 = select(b1, p1, c3);
+  dk = select(b1, d1, dk);
+  const auto b2 = d2 > dk;
+  c0 = select(b2, s1, c0), c1 = select(b2, p0, c1), c2 = select(b2, d2, c2), c3 = select(b2, p2, c3);
+  dk = select(b2, d2, dk);
+  const auto b3 = d3 > dk;
+  c0 = select(b3, s2, c0), c1 = select(b3, p1, c1), c2 = select(b3, p2, c2), c3 = select(b3, d3, c3);
+  // log_parts
+  const P w = abs(c0);
+  const P sign = select(c0 < P(0.0), P(-1.0), P(1.0));
+  v = Vec3<P>(sign * c1, sign * c2, sign * c3);
+  const P n2 = fixed_order::squared_norm(v);
+  const P w2 = w * w;
+  const P lim = P(tol::series_switch<double>::log * tol::series_switch<double>::log) * w2;
+  bool closed = true;
+  for (int i = 0; i < W; ++i) closed = closed && !(n2.v[i] < lim.v[i]);
+  if (!closed) {
+    for (int i = 0; i < W; ++i) {
+      Vec3<double> vi;
+      log_parts<double, kSe3>(simd::lane(R, i), vi, s[i], e[i]);
+      simd::set_lane(v, i, vi);
+    }
+    return;
+  }
+  const P n = sqrt(n2);
+  // lie_detail::atan2_pos(n, w), the octant's offset and tangent by selects.
+  const auto swap = n > w;
+  const P a = select(swap, w, n), b = select(swap, n, w);
+  const auto m1 = a > P(static_cast<double>(0.19891236737965800691L)) * b;
+  const auto m2 = a > P(static_cast<double>(0.66817863791929891999L)) * b;
+  const P c = select(m2, P(1.0), select(m1, P(static_cast<double>(0.41421356237309504880L)), P(0.0)));
+  constexpr double pi8 = static_cast<double>(0.39269908169872415481L);
+  const P off = select(m2, P(2.0 * pi8), select(m1, P(1.0 * pi8), P(0.0 * pi8)));
+  const P u = (a - c * b) / (b + c * a);
+  const P z = u * u, z2 = z * z, z4 = z2 * z2;
+  const P k0 = static_cast<double>(0.9999999999999999906233519L),
+          k1 = static_cast<double>(-0.3333333333333029906543887L),
+          k2 = static_cast<double>(0.199999999983872750647871L),
+          k3 = static_cast<double>(-0.1428571395873970617610825L),
+          k4 = static_cast<double>(0.1111107849632789763618881L),
+          k5 = static_cast<double>(-0.09089137172696542708287215L),
+          k6 = static_cast<double>(0.07638668630871697120227651L),
+          k7 = static_cast<double>(-0.05809091408818539379945286L);
+  const P poly = ((k0 + k1 * z) + (k2 + k3 * z) * z2) + ((k4 + k5 * z) + (k6 + k7 * z) * z2) * z4;
+  const P r = off + u * poly;
+  const P h = select(swap, P(static_cast<double>(1.57079632679489661923L)) - r, r);
+  const P inv_n = 1 / n;
+  s = 2 * h * inv_n;
+  if (kSe3) {
+    const P t2 = 4 * h * h;
+    e = select(t2 < P(tol::series_switch<double>::jacinv * tol::series_switch<double>::jacinv),
+               lie_detail::horner(t2, lie_detail::kDinv) * (s * s), (1 - h * w * inv_n) * (inv_n * inv_n));
+  }
+}
+
 template <>
 inline void log_parts<simd::Pack<simd::kLanes>, false>(const Mat3<simd::Pack<simd::kLanes>>& R,
                                                        Vec3<simd::Pack<simd::kLanes>>& v,
                                                        simd::Pack<simd::kLanes>& s,
                                                        simd::Pack<simd::kLanes>& e) noexcept {
-  for (int i = 0; i < simd::kLanes; ++i) {
-    Vec3<double> vi;
-    log_parts<double, false>(simd::lane(R, i), vi, s.v[i], e.v[i]);
-    simd::set_lane(v, i, vi);
-  }
+  pack_log_parts<simd::kLanes, false>(R, v, s, e);
 }
 template <>
 inline void log_parts<simd::Pack<simd::kLanes>, true>(const Mat3<simd::Pack<simd::kLanes>>& R,
                                                       Vec3<simd::Pack<simd::kLanes>>& v,
                                                       simd::Pack<simd::kLanes>& s,
                                                       simd::Pack<simd::kLanes>& e) noexcept {
-  for (int i = 0; i < simd::kLanes; ++i) {
-    Vec3<double> vi;
-    log_parts<double, true>(simd::lane(R, i), vi, s.v[i], e.v[i]);
-    simd::set_lane(v, i, vi);
-  }
+  pack_log_parts<simd::kLanes, true>(R, v, s, e);
 }
 }  // namespace tse3gnc::so3::detail
