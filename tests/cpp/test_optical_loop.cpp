@@ -30,7 +30,16 @@ struct LoopCase {
     c.body.J = Vec3<double>(4.97, 6.16, 8.37).asDiagonal();
     c.truth_body = c.body;
     c.field = gravity::Degree2<double>(mu, -0.0279809, 0.0051688, 282.5);
-    c.truth_field = gravity::Polyhedron<double>::from_mu(s.shape->mesh(), mu);
+    // The truth's field: the polyhedron of the 5,000-face v20 mesh, except under the sanitizers
+    // (TSE3GNC_TEST_SCALE < 1), where its 5,000 faces per step are 90 % of the test's time (~140 s of the
+    // ~150 s per filter, Eigen's assertions on); there the truth flies the filter's degree-2 field (the
+    // polyhedron's own code is checked under the sanitizers in test_polyhedron), and `make cpp-test` runs
+    // the polyhedron truth.
+    if (tse3gnc_test::test_scale() < 1) {
+      c.truth_field = c.field;
+    } else {
+      c.truth_field = gravity::Polyhedron<double>::from_mu(s.shape->mesh(), mu);
+    }
     c.spin_rate = s.spin_rate;
     const State<double> h = hover_state(s, Vec3<double>(1, 0.4, 0.3));
     c.x0 = h;
@@ -118,6 +127,9 @@ TYPED_TEST(OpticalLoop, HoversOnTheEstimateOverThePolyhedronWithSrp) {
   // 30 s the hover on the estimate is still 9 cm off, 3 times its navigation error).
   const double T = tse3gnc_test::scaled_duration("optical closed loop", 120, 120);
   LoopCase est(T), tru(T);
+  if (tse3gnc_test::test_scale() < 1)
+    std::printf("SCALED (TSE3GNC_TEST_SCALE=%g): the truth's field degree 2, not the polyhedron\n",
+                tse3gnc_test::test_scale());
   tru.c.nav = sim::Nav::truth;
   ASSERT_EQ(sim::first_invalid(est.o), nullptr);
   Loop a(est.c, est.o), b(tru.c, tru.o);
