@@ -14,7 +14,9 @@
 #
 # The headers are #pragma once (or guarded), so their inclusion inside the namespaces is empty, and each
 # file's own names (helpers in anonymous namespaces, aliases) stay apart from the other members'. The gtest
-# names (Suite.Test) and so the ctest names are those of the single-file build. Requirements on a member
+# names (Suite.Test) and so the ctest names are those of the single-file build, except that a typed test's
+# type parameter declared in its file carries the namespace (OpticalLoop.Hovers...<tse3gnc_group_test_
+# optical_loop::(anonymous namespace)::Tag<...>>). Requirements on a member
 # file, which every tests/cpp/test_*.cpp meets: it includes only guarded headers, opens no namespace tse3gnc
 # and defines no main. A file in no group gets an executable of its own.
 
