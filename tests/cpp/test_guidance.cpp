@@ -1,5 +1,5 @@
-// Guidance: attitude references, hover references and the Keplerian orbit reference (docs/design.md
-// section 7).
+// Guidance: attitude references, hover references, the descent and the Keplerian orbit reference
+// (docs/design.md section 7).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 
 #include "test_random.hpp"
 #include "tse3gnc/guidance/attitude.hpp"
+#include "tse3gnc/guidance/descent.hpp"
 #include "tse3gnc/guidance/hover.hpp"
 #include "tse3gnc/guidance/orbit.hpp"
 #include "tse3gnc/lie/so3.hpp"
@@ -97,6 +98,68 @@ TEST(Hover, InertialPointIsStatic) {
   const auto ref = h.reference(123.0, State<double>());
   EXPECT_EQ(ref.r, h.point);
   EXPECT_EQ(ref.v.norm() + ref.a.norm(), 0.0);
+}
+
+TEST(Descent, ProfileDerivativesAndEndpoints) {
+  const double w = 2 * M_PI / (4.296 * 3600);
+  Descent<double> d;
+  d.point = V3(1100, 440, 330);
+  d.distance = 750;
+  d.start_time = 20;
+  d.duration = 300;
+  d.spin_rate = w;
+  d.attitude = rotation_from_rotvec<double>(V3(0.1, -0.2, 0.3));
+  ASSERT_TRUE(d.valid());
+  const State<double> x;
+  const V3 u = d.point.normalized();
+  // Before the start: the hover at the point (Hover's reference, attitude turning with B); after the end:
+  // the hover at the end point, |point| - distance from the centre on the same radial line.
+  const Hover<double> h0{d.point, PointFrame::body, w, d.attitude},
+      h1{d.end_point(), PointFrame::body, w, d.attitude};
+  for (double t : {0.0, 10.0, 20.0}) {
+    const auto a = d.reference(t, x), b = h0.reference(t, x);
+    EXPECT_LT((a.r - b.r).norm() + (a.v - b.v).norm() + (a.a - b.a).norm(), 1e-9) << t;
+  }
+  for (double t : {320.0, 400.0}) {
+    const auto a = d.reference(t, x), b = h1.reference(t, x);
+    EXPECT_LT((a.r - b.r).norm() + (a.v - b.v).norm() + (a.a - b.a).norm(), 1e-9) << t;
+  }
+  EXPECT_NEAR(d.end_point().norm(), d.point.norm() - 750, 1e-9);
+  EXPECT_LT((d.end_point().normalized() - u).norm(), 1e-15);
+  // v and a against central differences of r and v; the radial rate in B peaks at 15/8 distance/duration.
+  double peak = 0;
+  for (double t = 0; t <= 340; t += 1.7) {
+    const auto ref = d.reference(t, x);
+    const double dt = 1e-3;
+    const auto p = d.reference(t + dt, x), m = d.reference(t - dt, x);
+    EXPECT_LT(((p.r - m.r) / (2 * dt) - ref.v).norm(), 1e-6) << t;
+    EXPECT_LT(((p.v - m.v) / (2 * dt) - ref.a).norm(), 1e-8) << t;
+    // The attitude turns with B: R_ref = R_NB R_0, R_ref' = R_ref omega^ (omega in S_ref), omega_dot = 0.
+    EXPECT_LT((ref.R - Rz(w * t) * d.attitude).norm(), 1e-12);
+    EXPECT_LT(((p.R - m.R) / (2 * dt) - ref.R * so3::hat<double>(ref.omega)).norm(), 1e-12) << t;
+    EXPECT_EQ(ref.omega_dot.norm(), 0.0);
+    // Radial in B: the B-frame velocity is along -u.
+    Vec3<double> pb, dpb, ddpb;
+    d.profile(t, pb, dpb, ddpb);
+    EXPECT_LT((dpb + dpb.norm() * u).norm(), 1e-12);
+    peak = std::max(peak, dpb.norm());
+  }
+  EXPECT_NEAR(peak, d.peak_rate(), 1e-3 * d.peak_rate());
+  EXPECT_NEAR(d.peak_rate(), 15.0 / 8 * 750 / 300, 1e-12);
+  // The inertial attitude option keeps Hover's constant attitude.
+  d.attitude_frame = PointFrame::inertial;
+  EXPECT_EQ(d.reference(100, x).R, d.attitude);
+  EXPECT_EQ(d.reference(100, x).omega.norm(), 0.0);
+  // Invalid descents.
+  Descent<double> bad = d;
+  bad.distance = d.point.norm();
+  EXPECT_FALSE(bad.valid());
+  bad = d;
+  bad.duration = 0;
+  EXPECT_FALSE(bad.valid());
+  bad = d;
+  bad.point.setZero();
+  EXPECT_FALSE(bad.valid());
 }
 
 namespace {

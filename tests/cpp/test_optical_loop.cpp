@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <variant>
 
 #include "optical_fixture.hpp"
 #include "test_scale.hpp"
@@ -146,6 +148,72 @@ TYPED_TEST(OpticalLoop, HoversOnTheEstimateOverThePolyhedronWithSrp) {
   EXPECT_NE(sim::first_invalid(bad), nullptr);
   Loop c(est.c, bad);
   EXPECT_EQ(c.termination(), sim::Termination::bad_config);
+}
+
+// The descent guidance (guidance/descent.hpp) in the optical loop: from the 1 km hover down its radial line
+// to 250 m above the surface, the attitude turning with the body so the camera keeps its target. A
+// degree-2 truth (the polyhedron's cost is not what is tested here), no actuator limits, EKF. Checked: the
+// run completes, the truth follows the reference (the navigation error plus the controller's lag), it ends
+// at the end point, and along the descent the altimeter range falls from ~1000 m to ~250 m while the
+// landmarks seen fall (the footprint shrinks 4 times in side: ~16 times fewer landmarks of the map in view).
+TEST(OpticalDescent, FollowsTheDescentAndTheViewShrinks) {
+  const double T = tse3gnc_test::scaled_duration("optical descent", 600, 150);
+  LoopCase est(T);
+  est.c.truth_field = est.c.field;
+  est.c.srp = std::monostate{};
+  est.c.control.max_force = std::numeric_limits<double>::infinity();
+  est.c.control.max_torque = std::numeric_limits<double>::infinity();
+  est.c.gains.k12 = 0.2;
+  est.c.gains.kappa = 0.01;
+  const auto& hov = std::get<guidance::Hover<double>>(est.c.guidance);
+  guidance::Descent<double> d;
+  d.point = hov.point;
+  d.distance = 750;
+  d.start_time = 0.1 * T;
+  d.duration = 0.7 * T;
+  d.spin_rate = hov.spin_rate;
+  d.attitude = hov.attitude;
+  est.c.guidance = d;
+  // At rest in B at the start, turning with it (the descent's reference).
+  est.c.x0.omega = hov.attitude.transpose() * Vec3<double>(0, 0, est.c.spin_rate);
+  ASSERT_FALSE(sim::first_invalid(est.c));
+  using Loop = sim::OpticalClosedLoop<GField, filter::Ekf, kMaxLandmarks>;
+  Loop a(est.c, est.o);
+  a.advance(a.steps_total());
+  ASSERT_EQ(a.termination(), sim::Termination::completed);
+  const auto& r = a.record();
+  const int K = a.samples();
+  // Mean landmarks seen and altimeter range over a window of the run [t0, t1).
+  auto mean_in = [&](const std::vector<double>& v, double t0, double t1) {
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < K; ++i)
+      if (r.t[i] >= t0 && r.t[i] < t1 && !std::isnan(v[i])) sum += v[i], ++n;
+    return n ? sum / n : std::nan("");
+  };
+  const double seen0 = mean_in(r.landmarks_seen, 0, 0.1 * T), seen1 = mean_in(r.landmarks_seen, 0.85 * T, T);
+  const double mid = mean_in(r.landmarks_seen, 0.4 * T, 0.5 * T);
+  const double alt0 = mean_in(r.altimeter_range, 0, 0.1 * T), alt1 = mean_in(r.altimeter_range, 0.85 * T, T);
+  double track = 0, nav = 0;
+  for (int i = 0; i < K; ++i)
+    track = std::max(track, r.track_dist[i]), nav = std::max(nav, r.r_err_N[i].norm());
+  const Vec3<double> rB =
+      dynamics::rotation_NB<double>(est.c.spin_rate, r.t[K - 1]).transpose() * a.truth().r;
+  const double end_err = (rB - d.end_point()).norm();
+  std::printf(
+      "optical descent %.0f s (%.3f s wall, peak rate %.2f m/s): landmarks seen %.1f -> %.1f -> %.1f, "
+      "altimeter %.1f -> %.1f m; max tracking distance %.3f m, max navigation error %.3f m, end point %.3f "
+      "m\n",
+      T, a.wall_seconds(), d.peak_rate(), seen0, mid, seen1, alt0, alt1, track, nav, end_err);
+  EXPECT_NEAR(alt0, 1000, 15);
+  EXPECT_NEAR(alt1, 250, 15);
+  EXPECT_GT(seen0, 4 * seen1);
+  EXPECT_GT(seen0, mid);
+  EXPECT_GT(mid, seen1);
+  EXPECT_GE(seen1, 2);  // still navigating on landmarks at the bottom
+  EXPECT_LT(track, 1.0);
+  EXPECT_LT(end_err, 0.5);
+  for (int i = 0; i < K; ++i) ASSERT_NE(r.status[i], Status::rejected) << r.t[i];
 }
 
 }  // namespace

@@ -297,3 +297,36 @@ TEST(Polyhedron, CouplingGradientMatchesFiniteDifferences) {
         << x.transpose() << " | " << c.transpose() << " | " << g.transpose();
   }
 }
+
+TEST(Polyhedron, WrenchTermsEqualTheSeparateFunctions) {
+  // The fused pass (one edge loop, one face loop) against evaluate, coupling_gradient and inside: the same
+  // terms in the same order per accumulator, so equal to the bit where the compiler does not contract
+  // multiply-adds (the test build); within round-off where it does. Outside, inside, and through the
+  // gravity::Model variant and the wrench (dynamics/wrench.hpp) likewise.
+  const Poly p = Poly::from_mu(ellipsoid_mesh(282.5, 267.5, 254.0, 2), 5.2);
+  const Model<double> mv(p);
+  Mat3<double> J;
+  J << 4.97, 0.3, -0.2, 0.3, 6.16, 0.1, -0.2, 0.1, 8.37;
+#ifdef __FP_FAST_FMA
+  const double tol = 1e-13;
+#else
+  const double tol = 0.0;
+#endif
+  for (const V3& x :
+       {V3(400, -100, 250), V3(-300, 200, -150), V3(0, 0, 320), V3(150, 50, 40), V3(1e4, 2e3, -5e3)}) {
+    V3 a, cg, a2, cg2;
+    Mat3<double> H, H2;
+    const bool in = p.wrench_terms(x, J, a, H, cg);
+    const bool in2 = mv.wrench_terms(x, J, a2, H2, cg2);
+    EXPECT_EQ(in, p.inside(x)) << x.transpose();
+    EXPECT_EQ(in2, in);
+    const V3 ae = p.acceleration(x), ce = p.coupling_gradient(x, J);
+    const Mat3<double> He = p.hessian(x);
+    EXPECT_LE((a - ae).norm(), tol * ae.norm()) << x.transpose();
+    EXPECT_LE((H - He).norm(), tol * He.norm()) << x.transpose();
+    EXPECT_LE((cg - ce).norm(), tol * ce.norm()) << x.transpose();
+    EXPECT_EQ(a2, a);
+    EXPECT_EQ(H2, H);
+    EXPECT_EQ(cg2, cg);
+  }
+}

@@ -136,13 +136,11 @@ inline bool wrench_cs(const Field& f, const RigidBody<S>& body, S c, S s, const 
                       Vec6<S>& w) noexcept {
   // R_NB^T v = [c v0 + s v1, -s v0 + c v1, v2], row by row for R.
   const Vec3<S> r_B(c * r(0) + s * r(1), -s * r(0) + c * r(1), r(2));
-  if (f.inside(r_B)) return false;
   Mat3<S> R_SB;
   R_SB.row(0) = c * R.row(0) + s * R.row(1);
   R_SB.row(1) = -s * R.row(0) + c * R.row(1);
   R_SB.row(2) = R.row(2);
-  w = gravity_wrench<S>(f, body, R_SB, r_B);
-  return true;
+  return gravity_wrench_outside<S>(f, body, R_SB, r_B, w);  // the domain check and the wrench in one call
 }
 
 /// NaN and Inf propagate through a sum, so one isfinite covers the state (a finite state whose entries sum

@@ -55,20 +55,21 @@ inline Mat3<S> rotation_NB(S spin_rate, S t) noexcept {
   return R;
 }
 
-/// Gravity wrench [M_S; F_S] in S on a body at r_B (in B) with attitude R_SB (S to B). Valid outside the
-/// field's domain only (check field.inside(r_B) first).
+/// The gravity wrench (gravity_wrench below) into w, and false if r_B is inside the field's domain
+/// (field.inside; w is then computed all the same). The field's three queries in one call
+/// (FieldBase::wrench_terms).
 template <class S, class Field>
-inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const detail::nd<Mat3<S>>& R_SB,
-                              const detail::nd<Vec3<S>>& r_B) noexcept {
+inline bool gravity_wrench_outside(const Field& f, const RigidBody<S>& body, const detail::nd<Mat3<S>>& R_SB,
+                                   const detail::nd<Vec3<S>>& r_B, Vec6<S>& w) noexcept {
   using std::sqrt;
-  Vec3<S> a;
-  Mat3<S> H;
-  f.evaluate(r_B, nullptr, &a, &H);
-  const S mu = f.mu();
-  const S m = body.mass;
   // The products in a fixed order, as the batched lanes perform them (simd/fixed_order.hpp).
   namespace fo = fixed_order;
   const Mat3<S> J_B = fo::mul33t(fo::mul33(R_SB, body.J), R_SB);
+  Vec3<S> a, cg;
+  Mat3<S> H;
+  const bool inside = f.wrench_terms(r_B, J_B, a, H, cg);
+  const S mu = f.mu();
+  const S m = body.mass;
   const S r2 = fo::squared_norm(r_B);
   const S ir2 = S(1) / r2;
   const S ir3 = ir2 / sqrt(r2);
@@ -76,8 +77,7 @@ inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const de
   // Corrected Eq. 18 (exact second-order force of a point mass) plus the non-central acceleration.
   const S k = (3 * ir2 / m) * (fo::trace(body.J) - 5 * fo::dot(r_B, Jx) * ir2) / 2;
   Vec3<S> F_B = (-m * mu * ir3) * ((1 + k) * r_B + (3 * ir2 / m) * Jx) + m * (a + mu * ir3 * r_B);
-  F_B -= f.coupling_gradient(r_B, J_B) / 2;  // every field provides it (field.hpp: zero for a point mass)
-  Vec6<S> w;
+  F_B -= cg / 2;  // every field provides it (field.hpp: zero for a point mass)
   // M_S = R^T axial2(J_B H): the axial vector of an antisymmetric part transforms as a vector. Only the six
   // off-diagonal entries of J_B H are needed: row i of J_B (= column i, symmetric) times column j of H.
   const Vec3<S> ax(fo::dot(J_B.col(2), H.col(1)) - fo::dot(J_B.col(1), H.col(2)),
@@ -85,6 +85,16 @@ inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const de
                    fo::dot(J_B.col(1), H.col(0)) - fo::dot(J_B.col(0), H.col(1)));
   w.template head<3>() = fo::tmul(R_SB, ax);
   w.template tail<3>() = fo::tmul(R_SB, F_B);
+  return !inside;
+}
+
+/// Gravity wrench [M_S; F_S] in S on a body at r_B (in B) with attitude R_SB (S to B). Valid outside the
+/// field's domain only (check field.inside(r_B) first).
+template <class S, class Field>
+inline Vec6<S> gravity_wrench(const Field& f, const RigidBody<S>& body, const detail::nd<Mat3<S>>& R_SB,
+                              const detail::nd<Vec3<S>>& r_B) noexcept {
+  Vec6<S> w;
+  gravity_wrench_outside<S>(f, body, R_SB, r_B, w);
   return w;
 }
 

@@ -22,6 +22,7 @@
 #include "tse3gnc/dynamics/srp.hpp"
 #include "tse3gnc/filter/measurement.hpp"
 #include "tse3gnc/filter/ukf.hpp"
+#include "tse3gnc/guidance/descent.hpp"
 #include "tse3gnc/guidance/hover.hpp"
 #include "tse3gnc/guidance/orbit.hpp"
 #include "tse3gnc/lie/so3.hpp"
@@ -50,7 +51,8 @@ struct SensorFaults {
   double burst_factor = 10.0;
 };
 
-using Guidance = std::variant<guidance::Hover<double>, guidance::Orbit<double>>;
+/// Hover, orbit, or a descent from a hover point down its radial line (guidance/descent.hpp).
+using Guidance = std::variant<guidance::Hover<double>, guidance::Orbit<double>, guidance::Descent<double>>;
 /// Solar radiation pressure on the truth: none, a cannonball, or flat plates (srp.hpp).
 using Srp = std::variant<std::monostate, srp::Cannonball<double>, srp::Plates<double>>;
 
@@ -236,6 +238,13 @@ Invalid first_invalid(const ClosedLoopConfig<Field>& c) noexcept {
     if (!so3::is_rotation(h->attitude)) return {"guidance.attitude", -1, "a rotation matrix"};
     if (a_max > 0 && !(h->point.norm() > a_max))
       return {"guidance.point", -1, "a point outside the body (|p| > a)"};
+  } else if (const auto* d = std::get_if<guidance::Descent<double>>(&c.guidance)) {
+    if (!d->valid())
+      return {
+          "guidance.descent", -1,
+          "a descent with a finite point != 0, 0 <= distance < |point|, duration > 0, a rotation attitude"};
+    if (a_max > 0 && !(d->end_point().norm() > a_max))
+      return {"guidance.descent.distance", -1, "a final point outside the body (|point| - distance > a)"};
   } else {
     const auto& o = std::get<guidance::Orbit<double>>(c.guidance);
     if (!o.valid()) return {"guidance.orbit", -1, "an orbit with a > 0 and 0 <= e < 1"};

@@ -27,6 +27,10 @@ struct Domain : gravity::FieldBase<Domain<Field>, typename Field::Scalar> {
   Vec3<S> coupling_gradient(const Vec3<S>& x, const Mat3<S>& J) const noexcept {
     return field.coupling_gradient(x, J);
   }
+  bool wrench_terms(const Vec3<S>& x, const Mat3<S>& J, Vec3<S>& a, Mat3<S>& H, Vec3<S>& cg) const noexcept {
+    const bool in = field.wrench_terms(x, J, a, H, cg);
+    return check && in;
+  }
 };
 
 /// (x/a)^2 + (y/b)^2 + (z/c)^2 of a point in B: < 1 inside the body's ellipsoid.

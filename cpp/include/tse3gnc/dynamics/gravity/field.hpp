@@ -6,6 +6,7 @@
 //   S mu() const noexcept;                       // GM of the body (the point-mass term of the wrench)
 //   bool inside(const Vec3<S>& x_B) const noexcept;  // true where the model is not valid
 //   Vec3<S> coupling_gradient(const Vec3<S>& x_B, const Mat3<S>& J_B) const noexcept;
+// and may replace the base's wrench_terms (the three queries of the wrench in one call).
 // where coupling_gradient = grad_x tr((H(x) - H_pm(x)) J_B), the gradient of the non-central Hessian
 // contracted with a symmetric matrix (third derivatives of U). The wrench uses it so that the force and the
 // torque derive from one second-order potential energy; a field may return zero there (the term is ~1e-10 of
@@ -38,6 +39,15 @@ struct FieldBase {
     Mat3<S> H;
     derived().evaluate(x_B, nullptr, nullptr, &H);
     return H;
+  }
+  /// What the extended-body wrench needs at x_B (dynamics/wrench.hpp): a, H and coupling_gradient(x_B, J_B),
+  /// and whether x_B is inside (the return value). Always computes the three; a field may do it in one pass
+  /// (Polyhedron: one loop over the edges and one over the faces instead of five).
+  bool wrench_terms(const Vec3<S>& x_B, const Mat3<S>& J_B, Vec3<S>& a, Mat3<S>& H,
+                    Vec3<S>& coupling) const noexcept {
+    derived().evaluate(x_B, nullptr, &a, &H);
+    coupling = derived().coupling_gradient(x_B, J_B);
+    return derived().inside(x_B);
   }
 };
 

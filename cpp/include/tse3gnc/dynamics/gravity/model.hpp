@@ -48,6 +48,10 @@ class Model : public FieldBase<Model<S>, S> {
   Vec3<S> coupling_gradient(const Vec3<S>& x_B, const Mat3<S>& J_B) const noexcept {
     return std::visit([&](const auto& f) { return Vec3<S>(f.coupling_gradient(x_B, J_B)); }, v_);
   }
+  bool wrench_terms(const Vec3<S>& x_B, const Mat3<S>& J_B, Vec3<S>& a, Mat3<S>& H,
+                    Vec3<S>& cg) const noexcept {
+    return std::visit([&](const auto& f) { return f.wrench_terms(x_B, J_B, a, H, cg); }, v_);
+  }
 
  private:
   Variant v_{PointMass<S>()};

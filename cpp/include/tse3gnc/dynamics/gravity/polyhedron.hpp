@@ -210,6 +210,78 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     return G_rho_ * Vec3<S>(gx.sum(), gy.sum(), gz.sum()) - detail::point_mass_coupling_gradient(mu(), x, J);
   }
 
+  /// evaluate(x, nullptr, &a, &H), coupling_gradient(x, J) and inside(x) in one loop over the edges and one
+  /// over the faces (FieldBase::wrench_terms): the distances to the corners, the edges' logarithms and the
+  /// faces' solid angles are computed once instead of in five loops. Each accumulator adds the same terms,
+  /// computed by the same expressions, in the same order as in the three functions (edges, then faces), so
+  /// the results are theirs (bit-identical without FMA contraction; within round-off with it).
+  bool wrench_terms(const Vec3<S>& x, const Mat3<S>& J, Vec3<S>& a, Mat3<S>& H, Vec3<S>& cg) const noexcept {
+    const Data& D = *d_;
+    Block ax = Block::Zero(), ay = ax, az = ax, hxx = ax, hyy = ax, hzz = ax, hxy = ax, hxz = ax, hyz = ax;
+    Block gx = ax, gy = ax, gz = ax, wsum = ax;
+    const S jxx = J(0, 0), jyy = J(1, 1), jzz = J(2, 2), jxy = J(0, 1) + J(1, 0), jxz = J(0, 2) + J(2, 0),
+            jyz = J(1, 2) + J(2, 1);
+    for (size_t b = 0; b < D.ex[0].size() / B; ++b) {
+      const size_t o = b * B;
+      auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+      const Block rix = ld(D.ex[0]) - x.x(), riy = ld(D.ex[1]) - x.y(), riz = ld(D.ex[2]) - x.z();
+      const Block rjx = ld(D.ex[3]) - x.x(), rjy = ld(D.ex[4]) - x.y(), rjz = ld(D.ex[5]) - x.z();
+      const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
+      const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
+      const Block len = ld(D.elen), s = ri + rj;
+      const Block L = ((s + len) / (s - len)).log();
+      const Block Exx = ld(D.E[0]), Eyy = ld(D.E[1]), Ezz = ld(D.E[2]), Exy = ld(D.E[3]), Exz = ld(D.E[4]),
+                  Eyz = ld(D.E[5]);
+      const Block Erx = Exx * rix + Exy * riy + Exz * riz;
+      const Block Ery = Exy * rix + Eyy * riy + Eyz * riz;
+      const Block Erz = Exz * rix + Eyz * riy + Ezz * riz;
+      ax -= Erx * L, ay -= Ery * L, az -= Erz * L;
+      hxx += Exx * L, hyy += Eyy * L, hzz += Ezz * L, hxy += Exy * L, hxz += Exz * L, hyz += Eyz * L;
+      const Block tEJ = ld(D.E[0]) * jxx + ld(D.E[1]) * jyy + ld(D.E[2]) * jzz + ld(D.E[3]) * jxy +
+                        ld(D.E[4]) * jxz + ld(D.E[5]) * jyz;
+      const Block k = tEJ * 2 * len / ((s - len) * (s + len));
+      gx += k * (rix / ri + rjx / rj), gy += k * (riy / ri + rjy / rj), gz += k * (riz / ri + rjz / rj);
+    }
+    for (size_t b = 0; b < D.fx[0].size() / B; ++b) {
+      const size_t o = b * B;
+      auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+      // The corners from x and their distances (omega_block's, and the coupling's edge pairs (a, b), (b, c),
+      // (c, a)).
+      const Block cx[3] = {ld(D.fx[0]) - x.x(), ld(D.fx[3]) - x.x(), ld(D.fx[6]) - x.x()};
+      const Block cy[3] = {ld(D.fx[1]) - x.y(), ld(D.fx[4]) - x.y(), ld(D.fx[7]) - x.y()};
+      const Block cz[3] = {ld(D.fx[2]) - x.z(), ld(D.fx[5]) - x.z(), ld(D.fx[8]) - x.z()};
+      const Block rc[3] = {(cx[0] * cx[0] + cy[0] * cy[0] + cz[0] * cz[0]).sqrt(),
+                           (cx[1] * cx[1] + cy[1] * cy[1] + cz[1] * cz[1]).sqrt(),
+                           (cx[2] * cx[2] + cy[2] * cy[2] + cz[2] * cz[2]).sqrt()};
+      const Block w = omega_from_corners(cx, cy, cz, rc);
+      wsum += w;
+      const Block nx = ld(D.fn[0]), ny = ld(D.fn[1]), nz = ld(D.fn[2]);
+      const Block d = nx * (ld(D.fx[0]) - x.x()) + ny * (ld(D.fx[1]) - x.y()) + nz * (ld(D.fx[2]) - x.z());
+      const Block dw = d * w;
+      ax += nx * dw, ay += ny * dw, az += nz * dw;
+      hxx -= nx * nx * w, hyy -= ny * ny * w, hzz -= nz * nz * w;
+      hxy -= nx * ny * w, hxz -= nx * nz * w, hyz -= ny * nz * w;
+      const Block tFJ = nx * nx * J(0, 0) + ny * ny * J(1, 1) + nz * nz * J(2, 2) + nx * ny * jxy +
+                        nx * nz * jxz + ny * nz * jyz;
+      Block wx = Block::Zero(), wy = wx, wz = wx;
+      for (int e = 0; e < 3; ++e) {
+        const int p = e, q = (e + 1) % 3;
+        const Block &px = cx[p], &py = cy[p], &pz = cz[p], &qx = cx[q], &qy = cy[q], &qz = cz[q];
+        const Block prq = rc[p] * rc[q];
+        const Block den = prq * (prq + px * qx + py * qy + pz * qz);
+        const Block f = (den > S(0)).select((rc[p] + rc[q]) / den, Block::Zero());
+        wx += f * (py * qz - pz * qy), wy += f * (pz * qx - px * qz), wz += f * (px * qy - py * qx);
+      }
+      gx -= tFJ * wx, gy -= tFJ * wy, gz -= tFJ * wz;
+    }
+    a = G_rho_ * Vec3<S>(ax.sum(), ay.sum(), az.sum());
+    const S xy = hxy.sum(), xz = hxz.sum(), yz = hyz.sum();
+    H << hxx.sum(), xy, xz, xy, hyy.sum(), yz, xz, yz, hzz.sum();
+    H *= G_rho_;
+    cg = G_rho_ * Vec3<S>(gx.sum(), gy.sum(), gz.sum()) - detail::point_mass_coupling_gradient(mu(), x, J);
+    return wsum.sum() > S(2 * 3.14159265358979323846);
+  }
+
  private:
   explicit Polyhedron(const TriMesh& m) {
     volume_ = check_mesh(m.vertices, m.faces);
@@ -282,15 +354,25 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     const Data& D = *d_;
     const size_t o = b * B;
     auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-    const Block ax = ld(D.fx[0]) - x.x(), ay = ld(D.fx[1]) - x.y(), az = ld(D.fx[2]) - x.z();
-    const Block bx = ld(D.fx[3]) - x.x(), by = ld(D.fx[4]) - x.y(), bz = ld(D.fx[5]) - x.z();
-    const Block cx = ld(D.fx[6]) - x.x(), cy = ld(D.fx[7]) - x.y(), cz = ld(D.fx[8]) - x.z();
-    const Block ra = (ax * ax + ay * ay + az * az).sqrt();
-    const Block rb = (bx * bx + by * by + bz * bz).sqrt();
-    const Block rc = (cx * cx + cy * cy + cz * cz).sqrt();
-    const Block num = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-    const Block den = ra * rb * rc + ra * (bx * cx + by * cy + bz * cz) + rb * (cx * ax + cy * ay + cz * az) +
-                      rc * (ax * bx + ay * by + az * bz);
+    const Block cx[3] = {ld(D.fx[0]) - x.x(), ld(D.fx[3]) - x.x(), ld(D.fx[6]) - x.x()};
+    const Block cy[3] = {ld(D.fx[1]) - x.y(), ld(D.fx[4]) - x.y(), ld(D.fx[7]) - x.y()};
+    const Block cz[3] = {ld(D.fx[2]) - x.z(), ld(D.fx[5]) - x.z(), ld(D.fx[8]) - x.z()};
+    const Block rc[3] = {(cx[0] * cx[0] + cy[0] * cy[0] + cz[0] * cz[0]).sqrt(),
+                         (cx[1] * cx[1] + cy[1] * cy[1] + cz[1] * cz[1]).sqrt(),
+                         (cx[2] * cx[2] + cy[2] * cy[2] + cz[2] * cz[2]).sqrt()};
+    return omega_from_corners(cx, cy, cz, rc);
+  }
+
+  /// The solid angles of a block of faces from their corners a, b, c (index 0, 1, 2) relative to the field
+  /// point and the corners' distances (van Oosterom & Strackee, header).
+  static Block omega_from_corners(const Block (&cx)[3], const Block (&cy)[3], const Block (&cz)[3],
+                                  const Block (&rc)[3]) noexcept {
+    const Block &ax = cx[0], &ay = cy[0], &az = cz[0], &bx = cx[1], &by = cy[1], &bz = cz[1];
+    const Block &qx = cx[2], &qy = cy[2], &qz = cz[2];
+    const Block &ra = rc[0], &rb = rc[1], &rr = rc[2];
+    const Block num = ax * (by * qz - bz * qy) + ay * (bz * qx - bx * qz) + az * (bx * qy - by * qx);
+    const Block den = ra * rb * rr + ra * (bx * qx + by * qy + bz * qz) + rb * (qx * ax + qy * ay + qz * az) +
+                      rr * (ax * bx + ay * by + az * bz);
     return 2 * detail::atan2_array(num, den);
   }
 
