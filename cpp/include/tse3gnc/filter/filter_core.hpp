@@ -278,7 +278,8 @@ class FilterCore {
   /// result is not that minimum. From x (the pass's result) with its P: the steepest-descent direction
   ///   g = sum_g H_g^T R_g^-1 r_g(x) - P0^-1 phi^-1(x0, x)     (H_g at x, in x's coordinates)
   /// and the quasi-Newton step d = P g; stop when d^T P^-1 d = g . d <= 1e-4 (a hundredth of a sigma),
-  /// else x = phi(x, d), at most refinement_iterations steps. If a step was taken, P is recomputed by the
+  /// else x = phi(x, d) if that lowers J (else d is halved), at most refinement_iterations evaluations
+  /// after the first. If a step was taken, P is recomputed by the
   /// sequential corrections with every group linearized at the final x (the iterated EKF's covariance).
   /// Near the minimum (the usual case) this costs one evaluation of the groups and changes nothing.
   // clang-format on
@@ -300,24 +301,44 @@ class FilterCore {
       const VecN y = L->template triangularView<Eigen::Lower>().solve(d);
       return L->transpose().template triangularView<Eigen::Upper>().solve(y);
     };
-    int steps = 0;
-    for (int it = 0;; ++it) {
-      VecN g = -prior_solve(model_.lift(x_, x));
+    // J and its descent direction g at a point y (one evaluation of the used groups).
+    auto evaluate = [&](const State& y, VecN& g) -> S {
+      const VecN dy = model_.lift(x_, y);
+      g = -prior_solve(dy);
+      S cost = -dy.dot(g);
       for (int k = 0; k < NG; ++k) {
         if (!used[static_cast<size_t>(k)]) continue;
-        const VecG zh = meas.predict(model_, x, k);
+        const VecG zh = meas.predict(model_, y, k);
         const VecG r = meas.residual(model_, z.template segment<G>(k * G), zh, k);
-        const Eigen::Matrix<S, G, N> H = meas.jacobian(model_, x, k);
+        const Eigen::Matrix<S, G, N> H = meas.jacobian(model_, y, k);
         const Eigen::LLT<MatG> lr(meas.noise(model_, zh, k));
-        g.noalias() += H.transpose() * lr.solve(r);
+        const VecG Rr = lr.solve(r);
+        cost += r.dot(Rr);
+        g.noalias() += H.transpose() * Rr;
       }
-      const VecN d = P * g;
+      return cost / 2;
+    };
+    VecN g;
+    S cost = evaluate(x, g);
+    if (!std::isfinite(cost)) return true;  // keep the sequential result
+    VecN d = P * g;
+    int steps = 0;
+    for (int it = 0; it < iters; ++it) {
       const S step2 = g.dot(d);
-      if (!std::isfinite(step2)) return false;
-      if (step2 <= S(1e-4) || it == iters) break;
+      if (!std::isfinite(step2) || step2 <= S(1e-4)) break;
+      // A step is taken only if it lowers J (else halved: damped Gauss-Newton), so the refinement never
+      // ends above the sequential pass's cost.
       const State xn = model_.retract(x, d);
-      if (!detail::state_finite(xn)) return false;
+      VecN gn;
+      const S cn = detail::state_finite(xn) ? evaluate(xn, gn) : std::numeric_limits<S>::infinity();
+      if (!(cn < cost)) {
+        d /= S(2);
+        continue;
+      }
       x = xn;
+      cost = cn;
+      g = gn;
+      d = P * g;
       ++steps;
     }
     if (steps == 0) return true;
