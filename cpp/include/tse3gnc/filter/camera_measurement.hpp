@@ -21,10 +21,6 @@ namespace tse3gnc::filter {
 template <class S, int Max>
 struct CameraMeasurement {
   static constexpr int M = 2 * Max, group = 2;
-  /// Gauss-Newton refinement of the image's update in the EKFs (filter_core.hpp): the projection's
-  /// curvature matters when the prior is wide against the range (docs/design.md, "Consistency at short
-  /// range").
-  static constexpr int refinement_iterations = 4;
   using Vec2 = Eigen::Matrix<S, 2, 1>;
 
   const sensors::Camera<S>* camera = nullptr;

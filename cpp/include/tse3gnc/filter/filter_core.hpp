@@ -27,7 +27,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -158,7 +157,6 @@ class FilterCore {
     MatN P = P_;
     S nis_used = S(0), nis_all = S(0);
     int dof_used = 0, dof_all = 0;
-    std::array<bool, NG> used{};
     for (int g = 0; g < NG; ++g) {
       if (!meas.active(g)) continue;
       Innovation<S, N, G> in;
@@ -191,7 +189,23 @@ class FilterCore {
       const MatNG K = lzz.matrixU().solve(W).transpose();
       const State xn = model_.retract(x, K * in.r);
       MatN Pn;
-      corrected_covariance<G>(P, K, W, in, Pn);
+      if constexpr (Derived::joseph) {
+        // The Joseph form (I - K H) P (I - K H)^T + K R K^T in rank-G products (P_xz = P H^T, and H P =
+        // P_xz^T as P is symmetric): (I - K H) P = P - K P_xz^T, (I - K H) P H^T = P_xz - K (H P_xz), so
+        //   (I - K H) P (I - K H)^T = P - K P_xz^T - (P_xz - K (H P_xz)) K^T,
+        // the same matrix for any gain K, in 3 N^2 G multiplications instead of the 2 N^3 of N x N products.
+        const Eigen::Matrix<S, G, G> HPH = in.H * in.Pxz;
+        MatNG B = in.Pxz;
+        B.noalias() -= K * HPH;
+        const MatNG KR = K * in.Rz;
+        Pn = P;
+        Pn.noalias() -= K * in.Pxz.transpose();
+        Pn.noalias() -= B * K.transpose();
+        Pn.noalias() += KR * K.transpose();
+      } else {
+        Pn = P;
+        Pn.noalias() -= W.transpose() * W;
+      }
       if (!Pn.allFinite() || !detail::state_finite(xn)) {
         res.status = Status::rejected;
         return res;
@@ -201,7 +215,6 @@ class FilterCore {
       P = Pn;
       nis_used += nis;
       dof_used += G;
-      used[static_cast<size_t>(g)] = true;
     }
     res.nis = dof_used > 0 ? nis_used : (dof_all > 0 ? nis_all : std::numeric_limits<S>::quiet_NaN());
     res.dof = dof_used > 0 ? dof_used : dof_all;
@@ -211,12 +224,6 @@ class FilterCore {
       return res;
     }
     if (NG == 1) res.gated_groups = 0;
-    if constexpr (Derived::joseph && NG > 1 && contract::refinement_iterations<Meas>::value > 0) {
-      if (!refine(meas, z, used, x, P)) {
-        res.status = Status::rejected;
-        return res;
-      }
-    }
     const bool repaired = repair_and_factor(P);
     x_ = x;
     P_ = P;
@@ -242,126 +249,6 @@ class FilterCore {
   S t_;
 
  private:
-  /// P+ of one group's correction with gain K (W = L^-1 P_xz^T, P_zz = L L^T): the Joseph form
-  /// (I - K H) P (I - K H)^T + K R K^T for the linearized filters, P - W^T W otherwise.
-  /// The Joseph form in rank-G products (P_xz = P H^T, P symmetric so H P = P_xz^T):
-  ///   (I - K H) P = P - K P_xz^T,   (I - K H) P H^T = P_xz - K (H P_xz),
-  ///   (I - K H) P (I - K H)^T = P - K P_xz^T - (P_xz - K (H P_xz)) K^T,
-  /// the same matrix for any gain K, in 3 N^2 G multiplications instead of the 2 N^3 of the N x N products.
-  template <int G>
-  static void corrected_covariance(const MatN& P, const Eigen::Matrix<S, N, G>& K,
-                                   const Eigen::Matrix<S, G, N>& W, const Innovation<S, N, G>& in,
-                                   MatN& Pn) noexcept {
-    if constexpr (Derived::joseph) {
-      const Eigen::Matrix<S, G, G> HPH = in.H * in.Pxz;
-      Eigen::Matrix<S, N, G> B = in.Pxz;
-      B.noalias() -= K * HPH;
-      const Eigen::Matrix<S, N, G> KR = K * in.Rz;
-      Pn = P;
-      Pn.noalias() -= K * in.Pxz.transpose();
-      Pn.noalias() -= B * K.transpose();
-      Pn.noalias() += KR * K.transpose();
-    } else {
-      Pn = P;
-      Pn.noalias() -= W.transpose() * W;
-    }
-  }
-
-  // clang-format off
-  /// Gauss-Newton refinement of a sequential multi-group update (linearized filters; measurements that
-  /// declare refinement_iterations, e.g. the camera; docs/design.md, "Consistency at short range"). The
-  /// update's mean should minimise
-  ///   J(xi) = 1/2 xi^T P0^-1 xi + 1/2 sum_g r_g^T R_g^-1 r_g,   r_g = z_g (-) h_g(phi(x0, xi)),
-  /// over the groups it used (x0, P0 the prior). The sequential pass linearizes each group once, at the
-  /// estimate the previous groups left; when the prior is wide against the measurement's curvature (a
-  /// 10 m prior 250 m above the surface: 4.6 px of second-order pixel error against 0.5 px of noise) its
-  /// result is not that minimum. From x (the pass's result) with its P: the steepest-descent direction
-  ///   g = sum_g H_g^T R_g^-1 r_g(x) - P0^-1 phi^-1(x0, x)     (H_g at x, in x's coordinates)
-  /// and the quasi-Newton step d = P g; stop when d^T P^-1 d = g . d <= 1e-4 (a hundredth of a sigma),
-  /// else x = phi(x, d) if that lowers J (else d is halved), at most refinement_iterations evaluations
-  /// after the first. If a step was taken, P is recomputed by the
-  /// sequential corrections with every group linearized at the final x (the iterated EKF's covariance).
-  /// Near the minimum (the usual case) this costs one evaluation of the groups and changes nothing.
-  // clang-format on
-  template <class Meas, size_t NGs>
-  bool refine(const Meas& meas, const Eigen::Matrix<S, Meas::M, 1>& z, const std::array<bool, NGs>& used,
-              State& x, MatN& P) noexcept {
-    constexpr int G = Meas::group, NG = Meas::M / G;
-    constexpr int iters = contract::refinement_iterations<Meas>::value;
-    using VecG = Eigen::Matrix<S, G, 1>;
-    using MatG = Eigen::Matrix<S, G, G>;
-    Eigen::LLT<MatN> l0;
-    const MatN* L = cached_chol();
-    if (L == nullptr) {
-      l0.compute(P_);
-      if (l0.info() != Eigen::Success) return true;  // no factor of the prior: keep the sequential result
-    }
-    auto prior_solve = [&](const VecN& d) -> VecN {
-      if (L == nullptr) return l0.solve(d);
-      const VecN y = L->template triangularView<Eigen::Lower>().solve(d);
-      return L->transpose().template triangularView<Eigen::Upper>().solve(y);
-    };
-    // J and its descent direction g at a point y (one evaluation of the used groups).
-    auto evaluate = [&](const State& y, VecN& g) -> S {
-      const VecN dy = model_.lift(x_, y);
-      g = -prior_solve(dy);
-      S cost = -dy.dot(g);
-      for (int k = 0; k < NG; ++k) {
-        if (!used[static_cast<size_t>(k)]) continue;
-        const VecG zh = meas.predict(model_, y, k);
-        const VecG r = meas.residual(model_, z.template segment<G>(k * G), zh, k);
-        const Eigen::Matrix<S, G, N> H = meas.jacobian(model_, y, k);
-        const Eigen::LLT<MatG> lr(meas.noise(model_, zh, k));
-        const VecG Rr = lr.solve(r);
-        cost += r.dot(Rr);
-        g.noalias() += H.transpose() * Rr;
-      }
-      return cost / 2;
-    };
-    VecN g;
-    S cost = evaluate(x, g);
-    if (!std::isfinite(cost)) return true;  // keep the sequential result
-    VecN d = P * g;
-    int steps = 0;
-    for (int it = 0; it < iters; ++it) {
-      const S step2 = g.dot(d);
-      if (!std::isfinite(step2) || step2 <= S(1e-4)) break;
-      // A step is taken only if it lowers J (else halved: damped Gauss-Newton), so the refinement never
-      // ends above the sequential pass's cost.
-      const State xn = model_.retract(x, d);
-      VecN gn;
-      const S cn = detail::state_finite(xn) ? evaluate(xn, gn) : std::numeric_limits<S>::infinity();
-      if (!(cn < cost)) {
-        d /= S(2);
-        continue;
-      }
-      x = xn;
-      cost = cn;
-      g = gn;
-      d = P * g;
-      ++steps;
-    }
-    if (steps == 0) return true;
-    MatN Pc = P_;
-    for (int k = 0; k < NG; ++k) {
-      if (!used[static_cast<size_t>(k)]) continue;
-      Innovation<S, N, G> in;
-      if (!self().innovation(meas, x, Pc, VecG(z.template segment<G>(k * G)), k, in)) return false;
-      symmetrize(in.Pzz);
-      Eigen::LLT<MatG> lzz(in.Pzz);
-      if (lzz.info() != Eigen::Success) return false;
-      const Eigen::Matrix<S, G, N> W = lzz.matrixL().solve(in.Pxz.transpose());
-      const Eigen::Matrix<S, N, G> K = lzz.matrixU().solve(W).transpose();
-      MatN Pn;
-      corrected_covariance<G>(Pc, K, W, in, Pn);
-      symmetrize(Pn);
-      Pc = Pn;
-    }
-    if (!Pc.allFinite()) return false;
-    P = Pc;
-    return true;
-  }
-
   MatN chol_;  ///< chol(P_) when chol_ok_ (cached_chol)
   bool chol_ok_ = false;
   /// repair() of the covariance that becomes P_, keeping the factor the repair's check computed.

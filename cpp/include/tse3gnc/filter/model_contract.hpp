@@ -37,9 +37,6 @@
 //   Scalar   group_gate() const;   NIS threshold of one group (<= 0: off); used when group < M
 // and, for Ekf and Iekf:
 //   Mat<G,N> jacobian(const Model&, const State& x, int g) const;         in the model's error coordinates
-// and, optionally (detected; 0 without it):
-//   static constexpr int refinement_iterations;   Gauss-Newton refinement of a multi-group update in the
-//                                                 linearized filters (filter_core.hpp; e.g. the camera)
 // clang-format on
 #pragma once
 
@@ -189,12 +186,5 @@ constexpr bool check_linearized_measurement() {
 
 #undef TSE3GNC_DETECT_MEAS
 #undef TSE3GNC_DETECT
-
-/// The measurement's Gauss-Newton refinement iterations (Meas::refinement_iterations, 0 if not declared).
-template <class Meas, class = void>
-struct refinement_iterations : std::integral_constant<int, 0> {};
-template <class Meas>
-struct refinement_iterations<Meas, void_t<decltype(Meas::refinement_iterations)>>
-    : std::integral_constant<int, Meas::refinement_iterations> {};
 
 }  // namespace tse3gnc::filter::contract
