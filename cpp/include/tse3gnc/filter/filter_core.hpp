@@ -195,10 +195,18 @@ class FilterCore {
       const State xn = model_.retract(x, K * in.r);
       MatN Pn;
       if constexpr (Derived::joseph) {
-        MatN IKH = MatN::Identity();
-        IKH.noalias() -= K * in.H;
-        Pn = IKH * P * IKH.transpose();
-        Pn.noalias() += K * in.Rz * K.transpose();
+        // The Joseph form (I - K H) P (I - K H)^T + K R K^T in rank-G products (P_xz = P H^T, and H P =
+        // P_xz^T as P is symmetric): (I - K H) P = P - K P_xz^T, (I - K H) P H^T = P_xz - K (H P_xz), so
+        //   (I - K H) P (I - K H)^T = P - K P_xz^T - (P_xz - K (H P_xz)) K^T,
+        // the same matrix for any gain K, in 3 N^2 G multiplications instead of the 2 N^3 of N x N products.
+        const Eigen::Matrix<S, G, G> HPH = in.H * in.Pxz;
+        MatNG B = in.Pxz;
+        B.noalias() -= K * HPH;
+        const MatNG KR = K * in.Rz;
+        Pn = P;
+        Pn.noalias() -= K * in.Pxz.transpose();
+        Pn.noalias() -= B * K.transpose();
+        Pn.noalias() += KR * K.transpose();
       } else {
         Pn = P;
         for (int k = 0; k < G; ++k) Pn.noalias() -= W.row(k).transpose() * W.row(k);  // W^T W, rank-1 updates
