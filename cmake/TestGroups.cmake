@@ -20,13 +20,16 @@
 # file, which every tests/cpp/test_*.cpp meets: it includes only guarded headers, opens no namespace tse3gnc
 # and defines no main. A file in no group gets an executable of its own.
 
-# The groups: name, then its member files (without .cpp). Few and large: a file's marginal cost in a group
-# is only what it instantiates that the others do not (two filter files: 88 s of CPU as one group against
-# 167 s apart, docs/benchmarks.md); the build still has the other targets to run beside the largest group.
+# The groups: name, then its member files (without .cpp), the costliest first (the build starts them in this
+# order, before the single files). Few and large: a file's marginal cost in a group is only what it
+# instantiates that the others do not (two filter files: 88 s of CPU as one group against 167 s apart,
+# docs/benchmarks.md). The two files that link the C library (tse3gnc::c) form their own group, so that the
+# largest group does not wait for that library to be built.
 set(TSE3GNC_TEST_GROUPS_LIST
+    "filters:test_ukf,test_ekf,test_iekf,test_ukf_batch,test_filter_contract,test_tse3_filter,test_filter_health,test_closed_loop,test_closed_loop_truth"
+    "optical:test_optical_filter,test_optical_loop,test_sensors_shape,test_sensors_camera,test_sensors_attitude"
     "core:test_so3,test_se3,test_lie_accuracy,test_covariance,test_srp,test_parsers,test_guidance,test_control,test_integrators,test_gravity,test_polyhedron,test_spherical_harmonics,test_wrench"
-    "filters:test_ukf,test_ekf,test_iekf,test_ukf_batch,test_filter_contract,test_tse3_filter,test_filter_health,test_closed_loop,test_closed_loop_truth,test_c_api,test_float"
-    "optical:test_optical_filter,test_optical_loop,test_sensors_shape,test_sensors_camera,test_sensors_attitude")
+    "c_interface:test_c_api,test_float")
 
 # tse3gnc_test_group_of(<file name> <out var>): the group of a test file, or "" when it has none.
 function(tse3gnc_test_group_of file out)
