@@ -67,7 +67,7 @@ inline bool gravity_wrench_outside(const Field& f, const RigidBody<S>& body, con
   const Mat3<S> J_B = fo::mul33t(fo::mul33(R_SB, body.J), R_SB);
   Vec3<S> a, cg;
   Mat3<S> H;
-  const bool inside = f.wrench_terms(r_B, J_B, a, H, cg);
+  const bool inside = gravity::wrench_terms(f, r_B, J_B, a, H, cg);  // (field.hpp: whose queries)
   const S mu = f.mu();
   const S m = body.mass;
   const S r2 = fo::squared_norm(r_B);

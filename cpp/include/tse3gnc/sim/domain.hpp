@@ -28,7 +28,7 @@ struct Domain : gravity::FieldBase<Domain<Field>, typename Field::Scalar> {
     return field.coupling_gradient(x, J);
   }
   bool wrench_terms(const Vec3<S>& x, const Mat3<S>& J, Vec3<S>& a, Mat3<S>& H, Vec3<S>& cg) const noexcept {
-    const bool in = field.wrench_terms(x, J, a, H, cg);
+    const bool in = gravity::wrench_terms(field, x, J, a, H, cg);
     return check && in;
   }
 };

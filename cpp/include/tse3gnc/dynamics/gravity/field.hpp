@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "tse3gnc/conventions.hpp"
 
@@ -50,6 +51,38 @@ struct FieldBase {
     return derived().inside(x_B);
   }
 };
+
+namespace detail {
+template <class T>
+struct member_class {};
+template <class C, class R, class... A>
+struct member_class<R (C::*)(A...) const noexcept> {
+  using type = C;
+};
+/// True when F itself declares wrench_terms (not inherited from the FieldBase of another type).
+template <class F, class = void>
+struct declares_wrench_terms : std::false_type {};
+template <class F>
+struct declares_wrench_terms<F, std::void_t<typename member_class<decltype(&F::wrench_terms)>::type>>
+    : std::is_same<typename member_class<decltype(&F::wrench_terms)>::type, F> {};
+}  // namespace detail
+
+/// The wrench's three queries of f at x_B (a, H, coupling_gradient(x_B, J_B)) and whether x_B is inside: in
+/// one call where f's own type declares wrench_terms (Polyhedron: one pass over the edges and one over the
+/// faces), else through f's own evaluate, coupling_gradient and inside, so that a type derived from a field
+/// that hides one of them (e.g. a different domain check) keeps its own; FieldBase::wrench_terms would call
+/// the base field's.
+template <class F, class S>
+inline bool wrench_terms(const F& f, const Vec3<S>& x_B, const Mat3<S>& J_B, Vec3<S>& a, Mat3<S>& H,
+                         Vec3<S>& coupling) noexcept {
+  if constexpr (detail::declares_wrench_terms<F>::value) {
+    return f.wrench_terms(x_B, J_B, a, H, coupling);
+  } else {
+    f.evaluate(x_B, nullptr, &a, &H);
+    coupling = f.coupling_gradient(x_B, J_B);
+    return f.inside(x_B);
+  }
+}
 
 namespace detail {
 

@@ -50,7 +50,7 @@ class Model : public FieldBase<Model<S>, S> {
   }
   bool wrench_terms(const Vec3<S>& x_B, const Mat3<S>& J_B, Vec3<S>& a, Mat3<S>& H,
                     Vec3<S>& cg) const noexcept {
-    return std::visit([&](const auto& f) { return f.wrench_terms(x_B, J_B, a, H, cg); }, v_);
+    return std::visit([&](const auto& f) { return gravity::wrench_terms(f, x_B, J_B, a, H, cg); }, v_);
   }
 
  private:
