@@ -200,9 +200,8 @@ void expect_consistent_gentle(const char* name) {
                       P0 = diag_var(0.05, 20, 0.02, 0.1);
   const int runs = static_cast<int>(tse3gnc_test::scaled("gentle Monte Carlo runs", 100, 20));
   const Mc r = run_mc<Filter>(runs, 30, P0, Qn, Rn, 21);
-  std::printf(
-      "%s MC (%d runs, 30 s): time-avg NEES %.3f, NIS %.3f, [95%% %.3f, %.3f], steps inside %.1f%%\n", name,
-      runs, r.mean_nees, r.mean_nis, r.lo, r.hi, 100 * r.frac_inside);
+  std::printf("%s MC (%d runs, 30 s): time-avg NEES %.3f, NIS %.3f, [95%% %.3f, %.3f], steps inside %.1f%%\n",
+              name, runs, r.mean_nees, r.mean_nis, r.lo, r.hi, 100 * r.frac_inside);
   EXPECT_GT(r.mean_nees, r.lo);
   EXPECT_LT(r.mean_nees, r.hi);
   EXPECT_GT(r.mean_nis, r.lo);
