@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import os
 import resource
 import shutil
@@ -64,20 +63,9 @@ def _maxrss_mb() -> float:
 
 
 def _cluster(workers: int):
-    import dask
-    from distributed import LocalCluster
+    from tse3gnc.campaign.execution import local_cluster  # the workers montecarlo starts
 
-    from tse3gnc.campaign.execution import QUIET_WORKERS
-
-    with dask.config.set(QUIET_WORKERS):  # the workers montecarlo starts
-        return LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-            silence_logs=logging.ERROR,
-        )
+    return local_cluster(workers)
 
 
 def throughput(scenario, workers: int, runs: int, tmp: Path, processes: bool = True) -> dict:

@@ -14,7 +14,7 @@ from ..scenario import Scenario
 from .simulate import BatchResult, Grid, run_batch
 from .storage import config_hash
 
-__all__ = ["MAX_BATCH", "QUIET_WORKERS", "batches", "run_local", "run_threads", "run_dask"]
+__all__ = ["MAX_BATCH", "QUIET_WORKERS", "batches", "local_cluster", "run_local", "run_threads", "run_dask"]
 
 #: Runs per task at most: amortises the task overhead and the Moments sent back per task (about 3 MB for a
 #: 3,000-sample grid), while keeping the tail, and the work a lost worker takes with it, short.
@@ -85,20 +85,23 @@ def run_threads(
     return workers
 
 
-def _local_cluster(n_workers: int) -> Any:
+def local_cluster(n_workers: int) -> Any:
+    """The campaign's LocalCluster: one single-threaded worker process each, QUIET_WORKERS, no dashboard."""
     import logging
 
+    import dask
     from distributed import LocalCluster
 
-    return LocalCluster(
-        n_workers=n_workers,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
-        scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
-        silence_logs=logging.ERROR,
-    )
+    with dask.config.set(QUIET_WORKERS):  # the Nannies keep it for a worker they restart
+        return LocalCluster(
+            n_workers=n_workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            # no dashboard, and its HTTP server (health, metrics) on a free port rather than 8787
+            scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"},
+            silence_logs=logging.ERROR,
+        )
 
 
 def run_dask(
@@ -113,7 +116,6 @@ def run_dask(
 ) -> int:
     """Submit the pending runs to a Dask cluster, hand each batch over when done; return the worker count
     (threads of the scheduler's workers, or the LocalCluster's processes)."""
-    import dask
     from distributed import Client, as_completed
 
     scenario, seed, nav, grid, paths = job
@@ -124,8 +126,7 @@ def run_dask(
     else:
         n_workers = int(workers or os.cpu_count() or 1)
         n_workers = max(1, min(n_workers, len(pending)))
-        with dask.config.set(QUIET_WORKERS):  # the Nannies keep it for a worker they restart
-            cluster = _local_cluster(n_workers)
+        cluster = local_cluster(n_workers)
         client = Client(cluster)
 
     futures = []
