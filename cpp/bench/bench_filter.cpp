@@ -1,7 +1,8 @@
 // Microseconds per UKF predict + update on the TSE(3) model (12-dimensional state, noise and measurement),
 // Bennu's degree-2 field, the Table 2 tumbling state; lgvi and rkmk4, 1 and 5 substeps per 0.1 s step.
 // Prints  BENCH filter_<method>_<substeps>[_variant|_se3log] <us> us, and for the default configuration the
-// cost breakdown of one step (filter_parts_*): sigma-point generation (chol(P) and the 24 offsets), the
+// cost breakdown of one step (filter_parts_*): sigma-point generation (chol(P) and the 24 offsets), one
+// 12 x 12 Cholesky factorization (chol_eigen: Eigen's LLT; chol_fixed: filter/cholesky.hpp's), the
 // propagation of the 24 points (retraction and RKMK4; scalar and, where the model has the hook, batched),
 // their mean and covariance (24 lifts and the sums), the propagation and lifts batched together (what the
 // UKF uses), the whole predict and the whole update.
@@ -25,6 +26,7 @@
 #include "bench.hpp"
 #include "tse3gnc/dynamics/gravity/degree2.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
+#include "tse3gnc/filter/cholesky.hpp"
 #include "tse3gnc/filter/tse3_model.hpp"
 #include "tse3gnc/filter/ukf.hpp"
 
@@ -122,6 +124,20 @@ void parts(const char* name, const Model& m0, Filter f, const std::vector<filter
                    bench::keep(xi[7](3));
                  },
                  iters(4000), 5));
+  // One 12 x 12 Cholesky factorization (three per step: the two repairs' and P_zz's), Eigen's LLT and the
+  // filters' fixed-size one (filter/cholesky.hpp).
+  rep("chol_eigen", cpu_ns_per_call(
+                        [&] {
+                          const Eigen::LLT<filter::Mat12<double>> llt(P);
+                          bench::keep(llt.matrixLLT()(7, 3));
+                        },
+                        iters(20000), 5));
+  rep("chol_fixed", cpu_ns_per_call(
+                        [&] {
+                          const filter::Cholesky<double, N> llt(P);
+                          bench::keep(llt.lower()(7, 3));
+                        },
+                        iters(20000), 5));
   rep("prop_scalar", cpu_ns_per_call(
                          [&] {
                            for (int k = 0; k < 2 * N; ++k)

@@ -3,9 +3,13 @@
 // consistent while the attitude turns through pi (and diverges with a subtracted residual: negative control).
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "test_alloc_counter.hpp"
+#include "tse3gnc/filter/cholesky.hpp"
 #include "tse3gnc/filter/consistency.hpp"
 #include "tse3gnc/filter/ukf.hpp"
 #include "tse3gnc/lie/so3.hpp"
@@ -108,6 +112,54 @@ TEST(UkfWeights, MatchDesignSection6) {
   EXPECT_NEAR(w.wm0 + 2 * n * w.wj, 1.0, 1e-9);
   // The expanded centre coefficient equals beta + 1 - alpha^2 with beta = 2 (scaled unscented transform).
   EXPECT_NEAR(w.mean_term(n), 2 - alpha * alpha, 1e-6);
+}
+
+TEST(UkfCholesky, FixedSizeFactorIsTheLlt) {
+  // filter::Cholesky (the filters' fixed-size factorization) against Eigen's LLT: the same factor to
+  // round-off on SPD matrices with condition numbers up to 1e12, L L^T = A, the upper triangle of A not
+  // read, and failure on an indefinite, a singular and a NaN matrix.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0, 1);
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  double worst = 0, worst_rec = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    Mat12 B;
+    for (int i = 0; i < 144; ++i) B.data()[i] = g(rng);
+    const Eigen::HouseholderQR<Mat12> qr(B);
+    const Mat12 U = qr.householderQ();
+    Eigen::Matrix<double, 12, 1> ev;
+    for (int i = 0; i < 12; ++i) ev(i) = std::pow(10.0, -12.0 * (trial % 5) / 4.0 * i / 11.0) * (1 + i);
+    Mat12 A = U * ev.asDiagonal() * U.transpose();
+    A = (0.5 * (A + A.transpose())).eval();
+    Mat12 Au = A;
+    Au.triangularView<Eigen::StrictlyUpper>().setConstant(7.0);  // not read
+    const filter::Cholesky<double, 12> c(Au);
+    ASSERT_TRUE(c.ok());
+    ASSERT_EQ(c.info(), Eigen::Success);
+    const Mat12 Le = Eigen::LLT<Mat12>(A).matrixL();
+    EXPECT_TRUE(c.lower().triangularView<Eigen::StrictlyUpper>().toDenseMatrix().isZero(0));
+    // Relative to the condition number, about 10^(3 (trial % 5)): both are backward stable.
+    worst = std::max(worst, (c.lower() - Le).cwiseAbs().maxCoeff() / Le.cwiseAbs().maxCoeff() /
+                                std::pow(10.0, 3.0 * (trial % 5)));
+    worst_rec = std::max(
+        worst_rec, (c.lower() * c.lower().transpose() - A).cwiseAbs().maxCoeff() / A.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(worst, 1e-14);
+  EXPECT_LE(worst_rec, 1e-14);
+  Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  I(1, 1) = -1;
+  EXPECT_FALSE((filter::Cholesky<double, 3>(I).ok()));
+  I(1, 1) = 0;
+  EXPECT_FALSE((filter::Cholesky<double, 3>(I).ok()));
+  I(1, 1) = std::nan("");
+  EXPECT_FALSE((filter::Cholesky<double, 3>(I).ok()));
+  EXPECT_EQ((filter::Cholesky<double, 3>(I).info()), Eigen::NumericalIssue);
+  const Eigen::Matrix2f F = (Eigen::Matrix2f() << 4, 2, 2, 5).finished();
+  const filter::Cholesky<float, 2> cf(F);  // the scalar type is a parameter
+  ASSERT_TRUE(cf.ok());
+  EXPECT_EQ(cf.lower()(0, 0), 2.0f);
+  EXPECT_EQ(cf.lower()(1, 0), 1.0f);
+  EXPECT_EQ(cf.lower()(1, 1), 2.0f);
 }
 
 TEST(UkfLinear, EqualsKalmanFilter) {

@@ -1,7 +1,9 @@
 // The batched sigma-point propagation (simd/pack.hpp, dynamics/propagate_batch.hpp, the Tse3Model's
 // propagate_points hook used by ukf.hpp) against the scalar path it replaces: lane for lane the same
 // states, the same filter (state and P) over 1000 steps, per-lane branches (small-angle series in some
-// lanes, closed forms in others), failures of one lane, the runtime-selected field, no heap allocation.
+// lanes, closed forms in others), failures of one lane, the runtime-selected field, no heap allocation;
+// at 4 lanes (simd::kLanes) and at 8 (the lane count is the model's template parameter; 8 fills an AVX-512
+// register), both in every build.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,9 +96,9 @@ TEST(UkfBatch, OneFailingLaneFailsTheBatch) {
 /// noisy truth; returns the largest relative differences of the state and of P (|dP|_max / |P|_max).
 /// dP is the larger of |dP|_max / |P|_max, the normalized max |D^-1 dP D^-1| (D = sqrt(diag P)) and the
 /// fixture's block-scaled relative difference: every entry of P is compared on its own scale too.
-template <class F>
-void side_by_side(const filter::Tse3Model<double, F>& model, int steps, double& dx, double& dP) {
-  using M = filter::Tse3Model<double, F>;
+template <class F, int W>
+void side_by_side(const filter::Tse3Model<double, F, W>& model, int steps, double& dx, double& dP) {
+  using M = filter::Tse3Model<double, F, W>;
   std::mt19937_64 rng(7);
   const Mat12<double> P0 = diag_var(0.05, 20, 0.02, 0.1), Qn = diag_var(1e-3, 0.1, 1e-3, 1e-2),
                       Rn = diag_var(0.02, 5, 0.01, 0.05);
@@ -129,6 +131,52 @@ TEST(UkfBatch, FilterEqualsTheScalarFilterOver1000Steps) {
   EXPECT_LE(dP, 1e-12);
 }
 
+/// The fixture's model with packs of W lanes.
+template <int W>
+filter::Tse3Model<double, Field, W> with_lanes(const Model& m) {
+  filter::Tse3Model<double, Field, W> out;
+  out.body = m.body;
+  out.field = m.field;
+  out.spin_rate = m.spin_rate;
+  out.method = m.method;
+  out.substeps = m.substeps;
+  out.measurement = m.measurement;
+  return out;
+}
+
+TEST(UkfBatch, EightLanesGiveTheScalarStatesAndFilter) {
+  // 24 points (3 packs) and 7 (one partial pack), propagated and measured, then the whole filter.
+  std::mt19937_64 rng(3);
+  auto m8 = with_lanes<8>(bennu_model());
+  for (int trial = 0; trial < 6; ++trial) {
+    const State<double> x = trial == 0 ? bennu_x0() : random_state(rng, 3.0, 2000);
+    Vec12<double> xi[24];
+    offsets(rng, trial % 2 == 0 ? 3.5e-3 : 1.0, xi, 24);
+    for (int count : {24, 7}) {
+      State<double> yb[24], ys[24];
+      Vec12<double> zb[24], zs[24];
+      const Vec12<double> z0 = m8.predict_measurement(x);
+      m8.batched = true;
+      ASSERT_EQ(m8.propagate_points(x, xi, count, Vec6<double>(0, 0.01, 0, 0.1, 0, 0), 4.5, 0.1, yb),
+                Status::ok);
+      m8.measurement_deviations(x, xi, count, z0, zb);
+      m8.batched = false;
+      ASSERT_EQ(m8.propagate_points(x, xi, count, Vec6<double>(0, 0.01, 0, 0.1, 0, 0), 4.5, 0.1, ys),
+                Status::ok);
+      m8.measurement_deviations(x, xi, count, z0, zs);
+      double worst = 0;
+      for (int k = 0; k < count; ++k) worst = std::max(worst, state_rel(yb[k], ys[k]));
+      EXPECT_LE(worst, 1e-14) << "trial " << trial << ", " << count << " points";
+      for (int k = 0; k < count; ++k) EXPECT_EQ(zb[k], zs[k]) << "trial " << trial << ", point " << k;
+    }
+  }
+  double dx = 0, dP = 0;
+  side_by_side(m8, 1000, dx, dP);
+  std::printf("batched (8 lanes) vs scalar UKF, 1000 steps: state %.3g, P %.3g (relative)\n", dx, dP);
+  EXPECT_LE(dx, 1e-12);
+  EXPECT_LE(dP, 1e-12);
+}
+
 TEST(UkfBatch, RuntimeSelectedFieldIsBatchedToo) {
   filter::Tse3Model<double, gravity::Model<double>> m;
   const Model b = bennu_model();
@@ -148,6 +196,30 @@ TEST(UkfBatch, RuntimeSelectedFieldIsBatchedToo) {
   EXPECT_FALSE(d.ok);
   d.make(dynamics::Method::rkmk4, m.body, gravity::Model<double>(gravity::PointMass<double>(5.2)));
   EXPECT_FALSE(d.ok);
+}
+
+/// Lanes of sinc_cosc of W-lane packs that differ from the double function, lane by lane (a pack holds
+/// lanes in the series range, the closed form and past the reduction's range).
+template <int W>
+int sinc_cosc_differences(std::mt19937_64& rng) {
+  using P = simd::Pack<W>;
+  std::uniform_real_distribution<double> u(0, 1);
+  int differ = 0;
+  for (int i = 0; i < 4000; ++i) {
+    P t2;
+    for (int l = 0; l < W; ++l) {
+      const double r = u(rng);
+      t2.v[l] = i % 3 == 0 && r < 0.3 ? 1e-8 * r : (i % 7 == 0 && r > 0.9 ? 1e11 * r : 20 * r);
+    }
+    P a, b;
+    lie_detail::sinc_cosc<P>(t2, a, b);
+    for (int l = 0; l < W; ++l) {
+      double as, bs;
+      lie_detail::sinc_cosc<double>(t2.v[l], as, bs);
+      differ += !(as == a.v[l] && bs == b.v[l]);
+    }
+  }
+  return differ;
 }
 
 TEST(UkfBatch, SinCosAccurateAndLaneExact) {
@@ -176,39 +248,24 @@ TEST(UkfBatch, SinCosAccurateAndLaneExact) {
     }
   }
   EXPECT_LE(worst, 1.5);
-  using P = simd::Pack<simd::kLanes>;
-  std::uniform_real_distribution<double> u(0, 1);
-  int differ = 0;
-  for (int i = 0; i < 4000; ++i) {
-    P t2;
-    for (int l = 0; l < simd::kLanes; ++l) {
-      const double r = u(rng);
-      t2.v[l] = i % 3 == 0 && r < 0.3 ? 1e-8 * r : (i % 7 == 0 && r > 0.9 ? 1e11 * r : 20 * r);
-    }
-    P a, b;
-    lie_detail::sinc_cosc<P>(t2, a, b);
-    for (int l = 0; l < simd::kLanes; ++l) {
-      double as, bs;
-      lie_detail::sinc_cosc<double>(t2.v[l], as, bs);
-      differ += !(as == a.v[l] && bs == b.v[l]);
-    }
-  }
-  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(sinc_cosc_differences<4>(rng), 0);
+  EXPECT_EQ(sinc_cosc_differences<8>(rng), 0);
 }
 
-TEST(UkfBatch, PackLogIsLaneExact) {
-  // so3::log and se3::log of packs (the vectorised log_parts, simd/pack.hpp) against the double functions,
-  // lane by lane and bit for bit: random rotations, angles near 0 (the series lanes send the pack to the
-  // double path), near pi (every column of Shepperd's selection) and rotations a quarter turn apart.
-  using P = simd::Pack<simd::kLanes>;
+/// so3::log and se3::log of W-lane packs (the vectorised log_parts, simd/pack.hpp) against the double
+/// functions, lane by lane and bit for bit: the number of differing lanes of `lanes` tried.
+template <int W>
+int pack_log_differences(int& lanes) {
+  using P = simd::Pack<W>;
   std::mt19937_64 rng(7);
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> u(0, 1);
-  int differ = 0, lanes = 0;
+  int differ = 0;
+  lanes = 0;
   for (int i = 0; i < 3000; ++i) {
     Mat3<P> R;
     Vec3<P> t;
-    for (int l = 0; l < simd::kLanes; ++l) {
+    for (int l = 0; l < W; ++l) {
       Vec3<double> axis(g(rng), g(rng), g(rng));
       axis.normalize();
       const double r = u(rng);
@@ -218,13 +275,21 @@ TEST(UkfBatch, PackLogIsLaneExact) {
     }
     const Vec3<P> w = so3::log<P>(R);
     const Vec6<P> xi = se3::log<P>(se3::Pose<P>{R, t});
-    for (int l = 0; l < simd::kLanes; ++l, ++lanes) {
+    for (int l = 0; l < W; ++l, ++lanes) {
       const Mat3<double> Rl = simd::lane(R, l);
       differ += !(so3::log<double>(Rl) == simd::lane(w, l));
       differ += !(se3::log<double>(se3::Pose<double>{Rl, simd::lane(t, l)}) == simd::lane(xi, l));
     }
   }
-  EXPECT_EQ(differ, 0) << "of " << lanes << " lanes";
+  return differ;
+}
+
+TEST(UkfBatch, PackLogIsLaneExact) {
+  // Random rotations, angles near 0 (the series lanes send the pack to the double path), near pi (every
+  // column of Shepperd's selection) and rotations a quarter turn apart; 4 and 8 lanes.
+  int lanes = 0;
+  EXPECT_EQ(pack_log_differences<4>(lanes), 0) << "of " << lanes << " lanes";
+  EXPECT_EQ(pack_log_differences<8>(lanes), 0) << "of " << lanes << " lanes";
 }
 
 TEST(UkfBatch, NoHeapAllocation) {
@@ -233,6 +298,8 @@ TEST(UkfBatch, NoHeapAllocation) {
   filter::Ukf<Model> f(bennu_model(), bennu_x0(), P0, Qn, Rn);
   const Vec12<double> z = filter::measure(Measurement::pose, bennu_x0());
   EXPECT_EQ(allocations_over_steps(f, z, 20), 0);
+  filter::Ukf<filter::Tse3Model<double, Field, 8>> f8(with_lanes<8>(bennu_model()), bennu_x0(), P0, Qn, Rn);
+  EXPECT_EQ(allocations_over_steps(f8, z, 20), 0);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "tse3gnc/filter/cholesky.hpp"
+
 namespace tse3gnc::filter {
 
 /// A = (A + A^T) / 2: round-off makes the products of the filters slightly asymmetric.
@@ -80,9 +82,9 @@ inline bool repair_covariance(Eigen::Matrix<S, N, N>& P, S floor_rel, S floor_ab
   if (d.allFinite() && d.minCoeff() > S(0)) {
     const Eigen::Matrix<S, N, 1> s = d.cwiseSqrt().cwiseInverse();
     MatN C = s.asDiagonal() * P * s.asDiagonal();
-    Eigen::LLT<MatN> llt(C);
-    if (llt.info() == Eigen::Success) {
-      const MatN L = llt.matrixL();
+    const Cholesky<S, N> llt(C);  // fixed size (cholesky.hpp)
+    if (llt.ok()) {
+      const MatN& L = llt.lower();
       if (inverse_squared_norm<S, N>(L) <= S(1) / floor_rel) {
         if (chol) {
           *chol = d.cwiseSqrt().asDiagonal() * L;

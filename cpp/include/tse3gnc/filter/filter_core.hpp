@@ -30,6 +30,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tse3gnc/filter/cholesky.hpp"
 #include "tse3gnc/filter/covariance.hpp"
 #include "tse3gnc/filter/model_contract.hpp"
 #include "tse3gnc/filter/model_measurement.hpp"
@@ -171,8 +172,8 @@ class FilterCore {
         res.status = Status::rejected;
         return res;
       }
-      Eigen::LLT<MatG> lzz(in.Pzz);
-      if (lzz.info() != Eigen::Success) {
+      const Cholesky<S, G> lzz(in.Pzz);  // fixed size (cholesky.hpp)
+      if (!lzz.ok()) {
         res.status = Status::rejected;
         return res;
       }
@@ -186,7 +187,7 @@ class FilterCore {
       // K = P_xz P_zz^-1 by the Cholesky factor P_zz = L L^T: W = L^-1 P_xz^T, K^T = L^-T W (the two
       // triangular solves of lzz.solve, in fixed size: covariance.hpp), and K P_zz K^T = W^T W (no product
       // with P_zz).
-      const MatG Lz = lzz.matrixL();
+      const MatG& Lz = lzz.lower();
       Eigen::Matrix<S, G, N, Eigen::RowMajor> W = in.Pxz.transpose();
       lower_solve_in_place<S, G, N>(Lz, W);
       Eigen::Matrix<S, G, N, Eigen::RowMajor> Kt = W;

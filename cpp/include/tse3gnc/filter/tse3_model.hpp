@@ -43,7 +43,9 @@ inline Vec12<S> tse3_lift(const State<S>& x_hat, const State<S>& x) noexcept {
   return e;
 }
 
-template <class S, class Field>
+/// W: the lanes of the packs of the batched paths (simd::kLanes = 4 by default; 8 fills an AVX-512 register);
+/// the results do not depend on it (every lane gives the scalar result, test_ukf_batch.cpp).
+template <class S, class Field, int W = simd::kLanes>
 struct Tse3Model {
   using Scalar = S;
   using State = tse3gnc::State<S>;
@@ -77,19 +79,18 @@ struct Tse3Model {
   }
 
   /// y_k = f(phi(x, xi_k), u, 0) for k < count (the UKF's state sigma points propagated). With RKMK4 and a
-  /// field that has a pack form (dynamics/propagate_batch.hpp) they are propagated simd::kLanes at a time
+  /// field that has a pack form (dynamics/propagate_batch.hpp) they are propagated W at a time
   /// through the same templates, lane for lane the scalar operations; otherwise, or with `batched = false`,
   /// one at a time. The first failing status is returned.
   Status propagate_points(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt,
                           State* y) const noexcept {
     Status st = Status::ok;
     if constexpr (std::is_same_v<S, double>) {
-      if (in_packs(x, xi, count, u, t, dt, st,
-                   [&](int k0, const tse3gnc::State<simd::Pack<simd::kLanes>>& xs) {
-                     State lanes[simd::kLanes];
-                     dynamics::scatter<simd::kLanes>(xs, lanes);
-                     for (int i = 0; i < simd::kLanes && k0 + i < count; ++i) y[k0 + i] = lanes[i];
-                   }))
+      if (in_packs(x, xi, count, u, t, dt, st, [&](int k0, const tse3gnc::State<simd::Pack<W>>& xs) {
+            State lanes[W];
+            dynamics::scatter<W>(xs, lanes);
+            for (int i = 0; i < W && k0 + i < count; ++i) y[k0 + i] = lanes[i];
+          }))
         return st;
     }
     const Vec12<S> w0 = Vec12<S>::Zero();
@@ -107,12 +108,12 @@ struct Tse3Model {
                               const State& x_hat, Vec12<S>* e) const noexcept {
     Status st = Status::ok;
     if constexpr (std::is_same_v<S, double>) {
-      using P = simd::Pack<simd::kLanes>;
+      using P = simd::Pack<W>;
       const tse3gnc::State<P> hb{x_hat.R.template cast<P>(), x_hat.r.template cast<P>(),
                                  x_hat.omega.template cast<P>(), x_hat.v.template cast<P>()};
       if (in_packs(x, xi, count, u, t, dt, st, [&](int k0, const tse3gnc::State<P>& xs) {
             const Vec12<P> eb = tse3_lift<P>(hb, xs);
-            for (int i = 0; i < simd::kLanes && k0 + i < count; ++i) e[k0 + i] = simd::lane(eb, i);
+            for (int i = 0; i < W && k0 + i < count; ++i) e[k0 + i] = simd::lane(eb, i);
           }))
         return st;
     }
@@ -127,11 +128,10 @@ struct Tse3Model {
 
   /// Optional hook (ukf.hpp): y_k = residual(h(phi(x, xi_k)), z0) for k < count, the deviations of the
   /// UKF's update sigma points from the predicted measurement z0 = h(x) (the model's own measurement). For
-  /// the pose measurement without bias they are formed simd::kLanes at a time through the same templates
+  /// the pose measurement without bias they are formed W at a time through the same templates
   /// (lane for lane the scalar operations); otherwise, or with `batched = false`, one at a time.
   void measurement_deviations(const State& x, const Vec12<S>* xi, int count, const Vec12<S>& z0,
                               Vec12<S>* y) const noexcept {
-    constexpr int W = simd::kLanes;
     if constexpr (std::is_same_v<S, double>) {
       if (batched && measurement == Measurement::pose && bias.isZero(S(0))) {
         using P = simd::Pack<W>;
@@ -163,13 +163,12 @@ struct Tse3Model {
 
  private:
   /// The batched path of propagate_points and propagate_deviations: f(phi(x, xi_k), u, 0) in packs of
-  /// simd::kLanes (the last one padded with xi = 0), each handed to out(k0, pack). False (nothing done) if
+  /// W (the last one padded with xi = 0), each handed to out(k0, pack). False (nothing done) if
   /// it does not apply (not double, `batched` off, not RKMK4, a field without a pack form); else true, with
   /// st the first failing status.
   template <class Out>
   bool in_packs(const State& x, const Vec12<S>* xi, int count, const Input& u, S t, S dt, Status& st,
                 Out&& out) const noexcept {
-    constexpr int W = simd::kLanes;
     if constexpr (std::is_same_v<S, double> && dynamics::BatchField<W, Field>::exists) {
       dynamics::BatchDynamics<W, Field> d;
       if (batched) d.make(method, body, field);

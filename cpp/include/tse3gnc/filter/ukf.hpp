@@ -18,6 +18,7 @@
 #include <type_traits>
 
 #include "tse3gnc/conventions.hpp"
+#include "tse3gnc/filter/cholesky.hpp"
 #include "tse3gnc/filter/covariance.hpp"
 #include "tse3gnc/filter/filter_core.hpp"
 #include "tse3gnc/filter/options.hpp"
@@ -208,9 +209,9 @@ class Ukf : public FilterCore<Ukf<Model>, Model, UkfOptions<typename Model::Scal
       L = *c;
       return true;
     }
-    Eigen::LLT<MatN> llt(P);
-    if (llt.info() != Eigen::Success) return false;
-    L = llt.matrixL();
+    const Cholesky<S, N> llt(P);  // fixed size (cholesky.hpp)
+    if (!llt.ok()) return false;
+    L = llt.lower();
     return true;
   }
 

@@ -26,19 +26,11 @@
 
 namespace tse3gnc::simd {
 
-/// Lanes of the pack used for batches: 4 doubles (one AVX2 register; AVX-512 is not assumed).
+/// Lanes of the packs used for batches: 4 doubles (one AVX2 register, two SSE2 registers under
+/// -march=x86-64; AVX-512 is not assumed). The pack templates take any W, and the UKF's model takes it as a
+/// parameter (tse3_model.hpp; 4 and 8 tested, test_ukf_batch.cpp): 8 lanes, one AVX-512 register, were
+/// measured no faster than 4 on the Intel Xeon (docs/benchmarks.md, 2026-12-18), so 4 is the default.
 inline constexpr int kLanes = 4;
-
-template <int W>
-struct Mask {
-  bool m[W];
-  /// True if every lane is true (so `!(a > b)` is true if any lane fails: no lane-wise operator!).
-  explicit operator bool() const noexcept {
-    bool all = true;
-    for (int i = 0; i < W; ++i) all = all && m[i];
-    return all;
-  }
-};
 
 #if defined(__GNUC__)
 #define TSE3GNC_PACK_INLINE inline __attribute__((always_inline))
@@ -47,26 +39,57 @@ struct Mask {
 #endif
 
 #if defined(__GNUC__)
-/// A GCC/Clang vector of W doubles (the attribute needs a literal size, hence one specialization per W).
+/// GCC/Clang vectors of W doubles and of W 64-bit integers (the lanes of a comparison's mask); the
+/// attribute needs a literal size, hence one specialization per W. A vector wider than the target's
+/// registers gets the alignment of one register, so a pack passed by value keeps the ABI (no note).
 template <int W>
 struct VectorOf;
 template <>
 struct VectorOf<2> {
   typedef double type __attribute__((vector_size(16)));
+  typedef long long mask __attribute__((vector_size(16)));
 };
 template <>
 struct VectorOf<4> {
 #if defined(__AVX__)
   typedef double type __attribute__((vector_size(32)));
-#else  // two SSE2 registers: 16-byte alignment, so a pack passed by value keeps the pre-GCC-4.6 ABI (no note)
+  typedef long long mask __attribute__((vector_size(32)));
+#else  // two SSE2 registers
   typedef double type __attribute__((vector_size(32), aligned(16)));
+  typedef long long mask __attribute__((vector_size(32), aligned(16)));
 #endif
 };
 template <>
 struct VectorOf<8> {
+#if defined(__AVX512F__)
   typedef double type __attribute__((vector_size(64)));
+  typedef long long mask __attribute__((vector_size(64)));
+#elif defined(__AVX__)  // two AVX registers
+  typedef double type __attribute__((vector_size(64), aligned(32)));
+  typedef long long mask __attribute__((vector_size(64), aligned(32)));
+#else                   // four SSE2 registers
+  typedef double type __attribute__((vector_size(64), aligned(16)));
+  typedef long long mask __attribute__((vector_size(64), aligned(16)));
+#endif
 };
 #endif
+
+/// The lanes of a comparison: with GCC/Clang a vector of W integers, all ones (true) or zero (false), as
+/// the vector compare instructions give it, so that select() is a bitwise blend (not W scalar moves).
+template <int W>
+struct Mask {
+#if defined(__GNUC__)
+  typename VectorOf<W>::mask m;
+#else
+  bool m[W];
+#endif
+  /// True if every lane is true (so `!(a > b)` is true if any lane fails: no lane-wise operator!).
+  explicit operator bool() const noexcept {
+    bool all = true;
+    for (int i = 0; i < W; ++i) all = all && m[i] != 0;
+    return all;
+  }
+};
 
 template <int W>
 struct Pack {
@@ -128,12 +151,21 @@ struct Pack {
     return a;
   }
 
+#if defined(__GNUC__)
+#define TSE3GNC_PACK_CMP(op)                                                              \
+  friend TSE3GNC_PACK_INLINE Mask<W> operator op(const Pack& a, const Pack& b) noexcept { \
+    Mask<W> r;                                                                            \
+    r.m = (typename VectorOf<W>::mask)(a.v op b.v);                                       \
+    return r;                                                                             \
+  }
+#else
 #define TSE3GNC_PACK_CMP(op)                                          \
   friend Mask<W> operator op(const Pack& a, const Pack& b) noexcept { \
     Mask<W> r;                                                        \
     for (int i = 0; i < W; ++i) r.m[i] = a.v[i] op b.v[i];            \
     return r;                                                         \
   }
+#endif
   TSE3GNC_PACK_CMP(<)
   TSE3GNC_PACK_CMP(<=)
   TSE3GNC_PACK_CMP(>)
@@ -144,13 +176,29 @@ struct Pack {
 
   // Found by argument-dependent lookup from the templates' `using std::sqrt; sqrt(x)`.
   friend TSE3GNC_PACK_INLINE Pack sqrt(const Pack& a) noexcept {
-    Pack r;
+    Pack r;  // the vector instructions are correctly rounded, as std::sqrt
+#if defined(__GNUC__) && defined(__AVX512F__)
+    if constexpr (W == 8) {
+      r.v = reinterpret_cast<Vec>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(a.v)));
+      return r;
+    }
+#endif
 #if defined(__GNUC__) && defined(__AVX__)
-    if constexpr (W == 4) {  // correctly rounded, as std::sqrt
+    if constexpr (W == 4) {
       r.v = reinterpret_cast<Vec>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(a.v)));
       return r;
     }
-#elif defined(__GNUC__) && defined(__SSE2__)
+    if constexpr (W % 4 == 0) {  // four lanes per AVX register
+      for (int i = 0; i < W / 4; ++i) {
+        __m256d x;
+        std::memcpy(&x, reinterpret_cast<const char*>(&a.v) + 32 * i, 32);
+        x = _mm256_sqrt_pd(x);
+        std::memcpy(reinterpret_cast<char*>(&r.v) + 32 * i, &x, 32);
+      }
+      return r;
+    }
+#endif
+#if defined(__GNUC__) && defined(__SSE2__)
     if constexpr (W % 2 == 0) {  // two lanes per SSE2 register
       for (int i = 0; i < W / 2; ++i) {
         __m128d x;
@@ -164,9 +212,14 @@ struct Pack {
     for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
     return r;
   }
-  friend Pack abs(const Pack& a) noexcept {
+  friend TSE3GNC_PACK_INLINE Pack abs(const Pack& a) noexcept {
     Pack r;
+#if defined(__GNUC__)  // the sign bit cleared, as std::abs does
+    using I = typename VectorOf<W>::mask;
+    r.v = (Vec)((I)a.v & ~(I)Pack(-0.0).v);
+#else
     for (int i = 0; i < W; ++i) r.v[i] = std::abs(a.v[i]);
+#endif
     return r;
   }
   friend Pack sin(const Pack& a) noexcept {
@@ -187,11 +240,17 @@ struct Pack {
   }
 };
 
-/// Lane by lane m ? a : b.
+/// Lane by lane m ? a : b (a bitwise blend of the lanes with GCC/Clang vectors: exact).
 template <int W>
-inline Pack<W> select(const Mask<W>& m, const Pack<W>& a, const Pack<W>& b) noexcept {
+TSE3GNC_PACK_INLINE Pack<W> select(const Mask<W>& m, const Pack<W>& a, const Pack<W>& b) noexcept {
   Pack<W> r;
+#if defined(__GNUC__)
+  using I = typename VectorOf<W>::mask;
+  using V = typename Pack<W>::Vec;
+  r.v = (V)((m.m & (I)a.v) | (~m.m & (I)b.v));
+#else
   for (int i = 0; i < W; ++i) r.v[i] = m.m[i] ? a.v[i] : b.v[i];
+#endif
   return r;
 }
 
@@ -242,16 +301,15 @@ namespace tse3gnc::lie_detail {
 /// the scalar path), so every lane gives the scalar result exactly. (A vectorised sincos within 1 ulp of
 /// the library moved the filter's P by 1e-9 relative over 1000 steps, test_ukf_batch.cpp: the UKF's small
 /// spread amplifies round-off, so the batched path keeps the scalar functions.)
-template <>
-inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, simd::Pack<simd::kLanes>& a,
-                                                simd::Pack<simd::kLanes>& b) noexcept {
-  using P = simd::Pack<simd::kLanes>;
+template <int W>
+inline void pack_sinc_cosc(simd::Pack<W> t2, simd::Pack<W>& a, simd::Pack<W>& b) noexcept {
+  using P = simd::Pack<W>;
   constexpr double lo = tol::series_switch<double>::exp * tol::series_switch<double>::exp;
   constexpr double hi = 4 * kSinCosMax * kSinCosMax;  // h = t/2 <= kSinCosMax
   bool closed = true;
-  for (int i = 0; i < simd::kLanes; ++i) closed = closed && !(t2.v[i] < lo) && t2.v[i] <= hi;
+  for (int i = 0; i < W; ++i) closed = closed && !(t2.v[i] < lo) && t2.v[i] <= hi;
   if (!closed) {  // a lane in the series range or beyond the reduction's: each lane as the scalar
-    for (int i = 0; i < simd::kLanes; ++i) sinc_cosc<double>(t2.v[i], a[i], b[i]);
+    for (int i = 0; i < W; ++i) sinc_cosc<double>(t2.v[i], a[i], b[i]);
     return;
   }
   // The double closed form of sinc_cosc and sin_cos, across the lanes.
@@ -262,12 +320,12 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
   P sy, cy, sh, ch;
   sin_cos_kernel(y, sy, cy);
   bool first = true;  // every lane in the first quadrant (k = 0: the angles below pi/2, the usual case)
-  for (int i = 0; i < simd::kLanes; ++i) first = first && k.v[i] == 0.0;
+  for (int i = 0; i < W; ++i) first = first && k.v[i] == 0.0;
   if (first) {
     sh = sy;
     ch = cy;
   } else {
-    for (int i = 0; i < simd::kLanes; ++i)
+    for (int i = 0; i < W; ++i)
       sin_cos_quadrant(static_cast<int>(k.v[i]) & 3, sy.v[i], cy.v[i], sh[i], ch[i]);
   }
   const P sinch = sh / h;
@@ -275,13 +333,26 @@ inline void sinc_cosc<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2, sim
   b = sinch * sinch / 2;
 }
 
-template <>
-inline simd::Pack<simd::kLanes> coeff_c1<simd::Pack<simd::kLanes>>(simd::Pack<simd::kLanes> t2,
-                                                                   simd::Pack<simd::kLanes> a) noexcept {
-  simd::Pack<simd::kLanes> c;
-  for (int i = 0; i < simd::kLanes; ++i) c.v[i] = coeff_c1<double>(t2.v[i], a.v[i]);
+template <int W>
+inline simd::Pack<W> pack_coeff_c1(simd::Pack<W> t2, simd::Pack<W> a) noexcept {
+  simd::Pack<W> c;
+  for (int i = 0; i < W; ++i) c.v[i] = coeff_c1<double>(t2.v[i], a.v[i]);
   return c;
 }
+
+// The specializations, at the widths the batches use (4, simd::kLanes, and 8).
+#define TSE3GNC_PACK_SERIES(W)                                                                            \
+  template <>                                                                                             \
+  inline void sinc_cosc<simd::Pack<W>>(simd::Pack<W> t2, simd::Pack<W> & a, simd::Pack<W> & b) noexcept { \
+    pack_sinc_cosc<W>(t2, a, b);                                                                          \
+  }                                                                                                       \
+  template <>                                                                                             \
+  inline simd::Pack<W> coeff_c1<simd::Pack<W>>(simd::Pack<W> t2, simd::Pack<W> a) noexcept {              \
+    return pack_coeff_c1<W>(t2, a);                                                                       \
+  }
+TSE3GNC_PACK_SERIES(4)
+TSE3GNC_PACK_SERIES(8)
+#undef TSE3GNC_PACK_SERIES
 
 }  // namespace tse3gnc::lie_detail
 
@@ -358,18 +429,15 @@ inline void pack_log_parts(const Mat3<simd::Pack<W>>& R, Vec3<simd::Pack<W>>& v,
   }
 }
 
-template <>
-inline void log_parts<simd::Pack<simd::kLanes>, false>(const Mat3<simd::Pack<simd::kLanes>>& R,
-                                                       Vec3<simd::Pack<simd::kLanes>>& v,
-                                                       simd::Pack<simd::kLanes>& s,
-                                                       simd::Pack<simd::kLanes>& e) noexcept {
-  pack_log_parts<simd::kLanes, false>(R, v, s, e);
-}
-template <>
-inline void log_parts<simd::Pack<simd::kLanes>, true>(const Mat3<simd::Pack<simd::kLanes>>& R,
-                                                      Vec3<simd::Pack<simd::kLanes>>& v,
-                                                      simd::Pack<simd::kLanes>& s,
-                                                      simd::Pack<simd::kLanes>& e) noexcept {
-  pack_log_parts<simd::kLanes, true>(R, v, s, e);
-}
+#define TSE3GNC_PACK_LOG(W, kSe3)                                                                  \
+  template <>                                                                                      \
+  inline void log_parts<simd::Pack<W>, kSe3>(const Mat3<simd::Pack<W>>& R, Vec3<simd::Pack<W>>& v, \
+                                             simd::Pack<W>& s, simd::Pack<W>& e) noexcept {        \
+    pack_log_parts<W, kSe3>(R, v, s, e);                                                           \
+  }
+TSE3GNC_PACK_LOG(4, false)
+TSE3GNC_PACK_LOG(4, true)
+TSE3GNC_PACK_LOG(8, false)
+TSE3GNC_PACK_LOG(8, true)
+#undef TSE3GNC_PACK_LOG
 }  // namespace tse3gnc::so3::detail
