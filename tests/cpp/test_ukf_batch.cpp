@@ -12,6 +12,7 @@
 #include <random>
 
 #include "filter_fixture.hpp"
+#include "test_scale.hpp"
 #include "tse3gnc/dynamics/gravity/model.hpp"
 #include "tse3gnc/filter/ukf.hpp"
 
@@ -171,8 +172,9 @@ TEST(UkfBatch, EightLanesGiveTheScalarStatesAndFilter) {
     }
   }
   double dx = 0, dP = 0;
-  side_by_side(m8, 1000, dx, dP);
-  std::printf("batched (8 lanes) vs scalar UKF, 1000 steps: state %.3g, P %.3g (relative)\n", dx, dP);
+  const long steps = tse3gnc_test::scaled("8-lane filter steps", 1000, 200);  // test_scale.hpp (ASan)
+  side_by_side(m8, static_cast<int>(steps), dx, dP);
+  std::printf("batched (8 lanes) vs scalar UKF, %ld steps: state %.3g, P %.3g (relative)\n", steps, dx, dP);
   EXPECT_LE(dx, 1e-12);
   EXPECT_LE(dP, 1e-12);
 }
