@@ -239,8 +239,8 @@ endif()
 # these targets (the same code builds with them as errors in the test suite). TSE3GNC_MARCH checks another
 # CPU's build on this one, e.g. -DTSE3GNC_MARCH=haswell or znver3; x86-64 builds without wide vectors.
 set(TSE3GNC_MARCH native CACHE STRING "-march= of the benchmarks and of the module with TSE3GNC_NATIVE")
-set(TSE3GNC_MARCH_FLAGS -march=${TSE3GNC_MARCH} -Wno-maybe-uninitialized -Wno-uninitialized
-    "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds;-Wno-stringop-overflow;-Wno-stringop-overread>")
+set(TSE3GNC_MARCH_FLAGS -march=${TSE3GNC_MARCH} -Wno-uninitialized
+    "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-array-bounds;-Wno-stringop-overflow;-Wno-stringop-overread>")
 if(TSE3GNC_BUILD_BENCH)
   file(GLOB TSE3GNC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bench/bench_*.cpp)
   foreach(src IN LISTS TSE3GNC_BENCH_SOURCES)

@@ -29,7 +29,7 @@ $(VENV)/.stamp: pyproject.toml
 	@echo "== python environment in $(VENV)"
 	@$(PY) -m venv $(VENV) || { apt-get update -qq && apt-get install -y -qq python3-venv && $(PY) -m venv $(VENV); }
 	$(VPY) -m pip install -q --upgrade pip
-	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20" \
+	$(call timed,venv packages) $(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20" \
 	    numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" "zarr>=3" pytest hypothesis scipy mpmath \
 	    ruff mypy pybind11-stubgen "plotly>=6" "selenium>=4.11"
 	@touch $@
@@ -45,10 +45,15 @@ browserdeps:
 	fi
 
 # The Python package, built against the venv's numpy/pybind11 (no isolation: the build dir stays valid,
-# so a rebuild is incremental).
+# so a rebuild is incremental). MODULE_CXX compiles the module: clang++-14 builds it with about 0.4 of the
+# CPU time GCC 12 takes (GCC spends most of it in overload resolution inside the templates' front end;
+# docs/benchmarks.md, "Test-suite cost, fourth session") and gives the same results (the case-study table
+# digit for digit); `make py MODULE_CXX=g++` builds it with GCC.
+MODULE_CXX ?= clang++-14
 py: sysdeps venv
-	@echo "== building and installing the Python package"
-	$(call timed,module build) $(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON .
+	@echo "== building and installing the Python package ($(MODULE_CXX))"
+	$(call timed,module build) $(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON \
+	  -C cmake.define.CMAKE_CXX_COMPILER=$(MODULE_CXX) .
 
 cpp: sysdeps venv
 	cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF >/dev/null
@@ -157,11 +162,11 @@ py-test-full: py browserdeps
 
 # CI (.ci/run). The C++ suite here is the sanitized one (`make sanitize`: one C++ build instead of two); the
 # optimised code runs in pytest through the module, and the optimised C++ suite at full scale is
-# `make cpp-test` (in `make test-full`). After sysdeps and the venv, two chains run side by side: the module
-# build then pytest, and the sanitized build (niced, so the first chain, the longer one, gets the CPU
-# first) then its ctest. Each part's output is printed when it ends; either failing fails make test.
+# `make cpp-test` (in `make test-full`). After sysdeps, two chains run side by side: the venv, the module
+# build and pytest; and the sanitized build (which needs no venv; niced, so that the first chain gets the
+# CPU first) then its ctest. Each part's output is printed when it ends; either failing fails make test.
 # Its cost, part by part: docs/benchmarks.md, "Test-suite cost"; scripts/time_make_test.sh measures it.
-test: sysdeps venv
+test: sysdeps
 	$(MAKE) --no-print-directory -j 2 --output-sync=target SAN_NICE=5 sanitize py-test
 	@echo "== make test: C++ suite (ASan + UBSan) and Python suite passed"
 

@@ -277,13 +277,13 @@ void bind_control(pybind11::module_ m) {
             const auto e = c.errors(b.state(0), b.ref(0));
             py::dict d;
             d["eps_R"] = Array({3, 3}, RowM3(e.eps_R).data());
-            d["eps_r"] = Array({3}, e.eps_r.data());
-            d["eps_V"] = Array({6}, e.eps_V.data());
-            d["e_dot"] = Array({3}, e.e_dot.data());
-            d["s"] = Array({3}, e.s.data());
-            d["s_dot"] = Array({3}, e.s_dot.data());
-            d["psi"] = Array({6}, e.psi.data());
-            d["e_trans"] = Array({3}, e.e_trans.data());
+            d["eps_r"] = Array(3, e.eps_r.data());
+            d["eps_V"] = Array(6, e.eps_V.data());
+            d["e_dot"] = Array(3, e.e_dot.data());
+            d["s"] = Array(3, e.s.data());
+            d["s_dot"] = Array(3, e.s_dot.data());
+            d["psi"] = Array(6, e.psi.data());
+            d["e_trans"] = Array(3, e.e_trans.data());
             d["attitude_error"] = e.attitude_error;
             d["position_error"] = e.position_error;
             d["lyapunov"] = c.lyapunov(e);
@@ -309,7 +309,7 @@ void bind_control(pybind11::module_ m) {
             throw py::value_error("argument 'a' must be 3 positive weights, each at most 1e300, got a[" +
                                   std::to_string(i) + "] = " + std::to_string(av(i)));
         const Vec3<D> s = control::morse_gradient<D>(Q, av);
-        return py::make_tuple(control::morse_potential<D>(Q, av), Array({3}, s.data()));
+        return py::make_tuple(control::morse_potential<D>(Q, av), Array(3, s.data()));
       },
       py::arg("eps_R"), py::arg("a"),
       "(Phi, s): Morse potential tr(A(I - eps_R)) and its gradient s (Eq. 55).");
@@ -418,7 +418,7 @@ void bind_control(pybind11::module_ m) {
           "state_at_time",
           [](const Orbit& o, double t) {
             const auto p = o.state_at_time(t);
-            return py::make_tuple(Array({3}, p.r.data()), Array({3}, p.v.data()));
+            return py::make_tuple(Array(3, p.r.data()), Array(3, p.v.data()));
           },
           py::arg("t"), "(r, v) in N reached at time t from the mean anomaly m0 (Kepler's equation).")
       .def_property_readonly("period", &Orbit::period)

@@ -374,7 +374,7 @@ py::dict propagate(py::handle body_obj, py::handle field, double spin_rate, py::
     py_detail::require_finite(u, "wrench");
   }
   const py::ssize_t n1 = steps + 1;
-  Array t({n1}), R({n1, py::ssize_t(3), py::ssize_t(3)}), r({n1, py::ssize_t(3)}), w({n1, py::ssize_t(3)}),
+  Array t(n1), R({n1, py::ssize_t(3), py::ssize_t(3)}), r({n1, py::ssize_t(3)}), w({n1, py::ssize_t(3)}),
       v({n1, py::ssize_t(3)});
   double *pt = t.mutable_data(), *pR = R.mutable_data(), *pr = r.mutable_data(), *pw = w.mutable_data(),
          *pv = v.mutable_data();
@@ -614,7 +614,7 @@ void bind_dynamics(py::module_ m) {
             dynamics::twist_rate<double>(b, py_detail::vec6(V, "V"), py_detail::vec6(u, "u"));
         if (!Vd.allFinite())
           throw py::value_error("arguments 'V' and 'u' are too large in magnitude: V_dot overflows");
-        Array out({py::ssize_t(6)});
+        Array out(py::ssize_t(6));
         Eigen::Map<Vec6<double>>(out.mutable_data()) = Vd;
         return out;
       },

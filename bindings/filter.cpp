@@ -127,7 +127,7 @@ void bind_filter_class(py::module_& m, const char* name, const char* doc) {
       .def(
           "measure",
           [](const F& f, py::handle state) {
-            Array out({12});
+            Array out(12);
             Eigen::Map<Vec12>(out.mutable_data()) = f.model().predict_measurement(to_state(state, "state"));
             return out;
           },
@@ -179,7 +179,7 @@ retraction phi(x, xi) = (g exp(xi_g^), V + xi_V), phi^-1 = [log(g_hat^-1 g); V -
       .def_property_readonly("substeps", [](const Model& mo) { return mo.substeps; })
       .def_property_readonly("spin_rate", [](const Model& mo) { return mo.spin_rate; })
       .def_property_readonly("bias", [](const Model& mo) {
-        Array out({12});
+        Array out(12);
         Eigen::Map<Vec12>(out.mutable_data()) = mo.bias;
         return out;
       });
@@ -217,7 +217,7 @@ retraction phi(x, xi) = (g exp(xi_g^), V + xi_V), phi^-1 = [log(g_hat^-1 g); V -
       .def_property_readonly(
           "residual",
           [](const Result& r) {
-            Array res({12});
+            Array res(12);
             Eigen::Map<Vec12>(res.mutable_data()) = r.residual;
             return res;
           },
@@ -327,7 +327,7 @@ measurement's position residual is rotated into the predicted body frame (a left
         const State<double> x = to_state(state, "state");
         const Vec12 zeta = noise.is_none() ? Vec12::Zero().eval() : vec12(noise, "noise");
         const Vec12 b = bias.is_none() ? Vec12::Zero().eval() : vec12(bias, "bias");
-        Array out({12});
+        Array out(12);
         Eigen::Map<Vec12>(out.mutable_data()) = filter::measure_noisy(kind, x, zeta, b);
         require_finite_result(out.data(), 12, "noise");
         return out;
@@ -340,7 +340,7 @@ measurement's position residual is rotated into the predicted body frame (a left
   m.def(
       "residual",
       [](py::handle z_meas, py::handle z_pred, const std::string& measurement) {
-        Array out({12});
+        Array out(12);
         Eigen::Map<Vec12>(out.mutable_data()) =
             filter::residual(to_measurement(measurement), vec12(z_meas, "z_meas"), vec12(z_pred, "z_pred"));
         require_finite_result(out.data(), 12, "z_meas");

@@ -98,7 +98,7 @@ inline State<double> to_state(py::handle obj, const char* name) {
 }
 
 inline py::tuple from_state(const State<double>& x) {
-  Array R({3, 3}), r({3}), w({3}), v({3});
+  Array R({3, 3}), r(3), w(3), v(3);
   Eigen::Map<RowM3>(R.mutable_data()) = x.R;
   Eigen::Map<Vec3<double>>(r.mutable_data()) = x.r;
   Eigen::Map<Vec3<double>>(w.mutable_data()) = x.omega;

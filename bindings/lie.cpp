@@ -148,8 +148,9 @@ inline ssize_t first_non_finite(const double* p, ssize_t m) {
 /// in one element-by-element pass (for one element: non-finite input, then invalid, then overflow).
 /// The SIMD packs give the double kernel's result bit for bit where the compiler does not fuse a * b + c
 /// (the default module, no -march): with FMA contraction it may fuse differently in the two paths, and a
-/// batch must equal its elements, so the pack kernels are used only without it.
-#if defined(__FP_FAST_FMA)
+/// batch must equal its elements, so the pack kernels are used only without it. GCC says so with
+/// __FP_FAST_FMA; Clang (-ffp-contract=on: a * b + c within an expression) defines only __FMA__.
+#if defined(__FP_FAST_FMA) || defined(__FMA__)
 constexpr bool kPackExact = false;
 #else
 constexpr bool kPackExact = true;

@@ -1,6 +1,8 @@
 // The C++ closed loop (tse3gnc::sim::ClosedLoop) on the same Bennu hover as main.c, built from the same C
 // configuration numbers (bennu.h) by its own mapping to the C++ config; writes the summary figures that
-// tse3gnc_c_example compares against (argv[1]).
+// tse3gnc_c_example compares against (argv[1]). The loop's field type is the one the C configuration
+// selects (Degree2), not the runtime-selected gravity::Model: the same arithmetic, and a compile of this
+// reference under the sanitizers (embed.c_example) instantiates one field instead of five.
 #include <cmath>
 #include <cstdio>
 
@@ -8,12 +10,12 @@ extern "C" {
 #include "bennu.h"
 }
 
-#include <tse3gnc/dynamics/gravity/model.hpp>
+#include <tse3gnc/dynamics/gravity/degree2.hpp>
 #include <tse3gnc/sim/closed_loop.hpp>
 
 int main(int argc, char** argv) {
   using namespace tse3gnc;
-  using Field = gravity::Model<double>;
+  using Field = gravity::Degree2<double>;
   tse3gnc_sim_config s;
   bennu_sim_config(&s);
   tse3gnc_state x0;
@@ -27,7 +29,11 @@ int main(int argc, char** argv) {
   cfg.body.mass = c.spacecraft.mass;
   cfg.body.J = M3(c.spacecraft.inertia);
   cfg.truth_body = cfg.body;
-  cfg.field = gravity::Degree2<double>(c.body.mu, c.body.c20, c.body.c22, c.body.r_ref);
+  if (c.body.field != TSE3GNC_FIELD_DEGREE2) {
+    std::fprintf(stderr, "this reference flies the degree-2 field of bennu.h\n");
+    return 1;
+  }
+  cfg.field = Field(c.body.mu, c.body.c20, c.body.c22, c.body.r_ref);
   cfg.truth_field = cfg.field;
   cfg.spin_rate = c.body.spin_rate;
   cfg.x0.R = M3(x0.R);
