@@ -45,7 +45,18 @@ target_compile_options(tse3gnc_warnings INTERFACE
 if(TSE3GNC_SANITIZE)
   # GCC 12 reports false maybe-uninitialized warnings under the sanitizers with Eigen's debug aliasing check
   # (check_for_aliasing(dst, src) sees the not-yet-constructed dst of `const Mat3 Rt = R.transpose()`).
-  set(_sanitizer_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # object-size is left out: ASan checks every load and store against its shadow memory, which covers what
+  # object-size checks (accesses through pointers to objects of a size known at compile time), and that
+  # check cost 10 % of the suite's compile. With TSE3GNC_SANITIZE_TRAP (clang) a failed UBSan check is a
+  # trap instead of a call to the UBSan runtime with its message (the same checks; 17 % less compile): under
+  # ASan (ASAN_OPTIONS=handle_sigill=1, as make sanitize sets) it is reported as "AddressSanitizer: ILL"
+  # with the stack of the check. docs/benchmarks.md, "Test-suite cost, fourth session".
+  set(_sanitizer_flags -fsanitize=address,undefined -fno-sanitize=object-size -fno-sanitize-recover=all
+                       -fno-omit-frame-pointer)
+  option(TSE3GNC_SANITIZE_TRAP "clang: UBSan checks trap (reported by ASan as ILL) instead of printing" ON)
+  if(TSE3GNC_SANITIZE_TRAP AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    list(APPEND _sanitizer_flags -fsanitize-trap=undefined)
+  endif()
   target_compile_options(tse3gnc_warnings INTERFACE ${_sanitizer_flags}
                                                     $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(tse3gnc_warnings INTERFACE -fsanitize=address,undefined)

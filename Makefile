@@ -68,7 +68,9 @@ cpp-test: cpp
 
 # The whole C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (Debug: Eigen's assertions on; -O1;
 # -g1, line tables only, is enough for the reports' stacks and builds much faster than -g). Any report fails
-# the test (-fno-sanitize-recover=all; leaks included). TSE3GNC_TEST_SCALE=SAN_SCALE shortens the few long
+# the test (-fno-sanitize-recover=all; leaks included). With clang a failed UBSan check traps, and ASan
+# (handle_sigill=1) reports it as "AddressSanitizer: ILL" with its stack; SAN_TRAP=OFF prints UBSan's own
+# message instead, for a closer look (CMakeLists.txt, TSE3GNC_SANITIZE_TRAP). TSE3GNC_TEST_SCALE=SAN_SCALE shortens the few long
 # Monte Carlo and soak loops (tests/cpp/test_scale.hpp), which run ~10x slower here; `make cpp-test` runs
 # them at full scale. SAN_TESTS (a regex on the test file names, e.g. '^test_(so3|se3)$$') builds a subset.
 # SAN_CXX: clang builds this suite with about 2/3 of the CPU time GCC takes (docs/benchmarks.md, "Test-suite
@@ -78,6 +80,7 @@ cpp-test: cpp
 # translation unit and one executable per group, the shared templates instrumented once; about half the CPU
 # of one file each); SAN_GROUPS=OFF builds one executable per file.
 SAN_GROUPS ?= ON
+SAN_TRAP ?= ON
 SAN_TESTS ?=
 SAN_SCALE ?= 0.05
 SAN_CXX ?= clang++-14
@@ -85,11 +88,12 @@ SAN_NICE ?= 0
 san: sysdeps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
 	      -DCMAKE_CXX_FLAGS_DEBUG="-g1" -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
-	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' -DTSE3GNC_TEST_GROUPS=$(SAN_GROUPS) >/dev/null
+	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' -DTSE3GNC_TEST_GROUPS=$(SAN_GROUPS) \
+	      -DTSE3GNC_SANITIZE_TRAP=$(SAN_TRAP) >/dev/null
 	$(call timed,sanitized build) nice -n $(SAN_NICE) cmake --build $(SAN_BUILD) -j $(JOBS)
 
 sanitize: san
-	$(call timed,sanitized ctest) TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
+	$(call timed,sanitized ctest) TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1:handle_sigill=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
 
 # Fuzzing (issue 17): the parsers' libFuzzer targets (tests/fuzz/fuzz_*.cpp; clang, ASan + UBSan),
