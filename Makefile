@@ -29,7 +29,7 @@ $(VENV)/.stamp: pyproject.toml
 	@echo "== python environment in $(VENV)"
 	@$(PY) -m venv $(VENV) || { apt-get update -qq && apt-get install -y -qq python3-venv && $(PY) -m venv $(VENV); }
 	$(VPY) -m pip install -q --upgrade pip
-	$(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20" \
+	$(call timed,venv packages) $(VPY) -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.13" ninja "cmake>=3.20" \
 	    numpy matplotlib xarray h5netcdf h5py tqdm "dask[distributed]" "zarr>=3" pytest hypothesis scipy mpmath \
 	    ruff mypy pybind11-stubgen "plotly>=6" "selenium>=4.11"
 	@touch $@
@@ -45,10 +45,15 @@ browserdeps:
 	fi
 
 # The Python package, built against the venv's numpy/pybind11 (no isolation: the build dir stays valid,
-# so a rebuild is incremental).
+# so a rebuild is incremental). MODULE_CXX compiles the module: clang++-14 builds it with about 0.4 of the
+# CPU time GCC 12 takes (GCC spends most of it in overload resolution inside the templates' front end;
+# docs/benchmarks.md, "Test-suite cost, fourth session") and gives the same results (the case-study table
+# digit for digit); `make py MODULE_CXX=g++` builds it with GCC.
+MODULE_CXX ?= clang++-14
 py: sysdeps venv
-	@echo "== building and installing the Python package"
-	$(call timed,module build) $(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON .
+	@echo "== building and installing the Python package ($(MODULE_CXX))"
+	$(call timed,module build) $(VPY) -m pip install -q --no-build-isolation --no-deps -C cmake.define.TSE3GNC_NATIVE=ON \
+	  -C cmake.define.CMAKE_CXX_COMPILER=$(MODULE_CXX) .
 
 cpp: sysdeps venv
 	cmake -S . -B $(CPP_BUILD) -DCMAKE_BUILD_TYPE=Release -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF >/dev/null
@@ -63,7 +68,9 @@ cpp-test: cpp
 
 # The whole C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (Debug: Eigen's assertions on; -O1;
 # -g1, line tables only, is enough for the reports' stacks and builds much faster than -g). Any report fails
-# the test (-fno-sanitize-recover=all; leaks included). TSE3GNC_TEST_SCALE=SAN_SCALE shortens the few long
+# the test (-fno-sanitize-recover=all; leaks included). With clang a failed UBSan check traps, and ASan
+# (handle_sigill=1) reports it as "AddressSanitizer: ILL" with its stack; SAN_TRAP=OFF prints UBSan's own
+# message instead, for a closer look (CMakeLists.txt, TSE3GNC_SANITIZE_TRAP). TSE3GNC_TEST_SCALE=SAN_SCALE shortens the few long
 # Monte Carlo and soak loops (tests/cpp/test_scale.hpp), which run ~10x slower here; `make cpp-test` runs
 # them at full scale. SAN_TESTS (a regex on the test file names, e.g. '^test_(so3|se3)$$') builds a subset.
 # SAN_CXX: clang builds this suite with about 2/3 of the CPU time GCC takes (docs/benchmarks.md, "Test-suite
@@ -73,6 +80,7 @@ cpp-test: cpp
 # translation unit and one executable per group, the shared templates instrumented once; about half the CPU
 # of one file each); SAN_GROUPS=OFF builds one executable per file.
 SAN_GROUPS ?= ON
+SAN_TRAP ?= ON
 SAN_TESTS ?=
 SAN_SCALE ?= 0.05
 SAN_CXX ?= clang++-14
@@ -80,11 +88,12 @@ SAN_NICE ?= 0
 san: sysdeps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_CXX_COMPILER=$(SAN_CXX) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1" \
 	      -DCMAKE_CXX_FLAGS_DEBUG="-g1" -DTSE3GNC_SANITIZE=ON -DTSE3GNC_BUILD_TESTS=ON -DTSE3GNC_BUILD_BENCH=OFF \
-	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' -DTSE3GNC_TEST_GROUPS=$(SAN_GROUPS) >/dev/null
+	      -DTSE3GNC_TEST_FILTER='$(SAN_TESTS)' -DTSE3GNC_TEST_GROUPS=$(SAN_GROUPS) \
+	      -DTSE3GNC_SANITIZE_TRAP=$(SAN_TRAP) >/dev/null
 	$(call timed,sanitized build) nice -n $(SAN_NICE) cmake --build $(SAN_BUILD) -j $(JOBS)
 
 sanitize: san
-	$(call timed,sanitized ctest) TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1 \
+	$(call timed,sanitized ctest) TSE3GNC_TEST_SCALE=$(SAN_SCALE) ASAN_OPTIONS=detect_leaks=1:handle_sigill=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
 
 # Fuzzing (issue 17): the parsers' libFuzzer targets (tests/fuzz/fuzz_*.cpp; clang, ASan + UBSan),
@@ -157,11 +166,11 @@ py-test-full: py browserdeps
 
 # CI (.ci/run). The C++ suite here is the sanitized one (`make sanitize`: one C++ build instead of two); the
 # optimised code runs in pytest through the module, and the optimised C++ suite at full scale is
-# `make cpp-test` (in `make test-full`). After sysdeps and the venv, two chains run side by side: the module
-# build then pytest, and the sanitized build (niced, so the first chain, the longer one, gets the CPU
-# first) then its ctest. Each part's output is printed when it ends; either failing fails make test.
+# `make cpp-test` (in `make test-full`). After sysdeps, two chains run side by side: the venv, the module
+# build and pytest; and the sanitized build (which needs no venv; niced, so that the first chain gets the
+# CPU first) then its ctest. Each part's output is printed when it ends; either failing fails make test.
 # Its cost, part by part: docs/benchmarks.md, "Test-suite cost"; scripts/time_make_test.sh measures it.
-test: sysdeps venv
+test: sysdeps
 	$(MAKE) --no-print-directory -j 2 --output-sync=target SAN_NICE=5 sanitize py-test
 	@echo "== make test: C++ suite (ASan + UBSan) and Python suite passed"
 
