@@ -204,13 +204,15 @@ if(TSE3GNC_BUILD_TESTS)
                            "-DCMAKE_CXX_FLAGS_DEBUG=${CMAKE_CXX_FLAGS_DEBUG}" "-DCMAKE_C_FLAGS_DEBUG=${CMAKE_CXX_FLAGS_DEBUG}")
     endif()
     add_test(NAME embed.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${_stage})
-    set_tests_properties(embed.install PROPERTIES FIXTURES_SETUP staged)
+    # The embedding tests compile an outside project (the C example's C++ reference is a whole closed loop:
+    # the longest ctest): COST makes ctest start them first, alongside the unit tests, not last alone.
+    set_tests_properties(embed.install PROPERTIES FIXTURES_SETUP staged COST 10000)
     add_test(NAME embed.example
              COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cpp/examples
                      ${CMAKE_BINARY_DIR}/example --build-generator ${CMAKE_GENERATOR}
                      --build-options ${_example_options}
                      --test-command tse3gnc_example)
-    set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+    set_tests_properties(embed.example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600 COST 1000)
     # The C interface from a pure C program, against the C++ loop (cpp/examples/c).
     if(TARGET tse3gnc_c)
       set(_c_example_options ${_example_options})
@@ -229,7 +231,7 @@ if(TSE3GNC_BUILD_TESTS)
                        ${CMAKE_BINARY_DIR}/c_example --build-generator ${CMAKE_GENERATOR}
                        --build-options ${_c_example_options}
                        --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
-      set_tests_properties(embed.c_example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600)
+      set_tests_properties(embed.c_example PROPERTIES FIXTURES_REQUIRED staged TIMEOUT 600 COST 5000)
     endif()
   endif()
 
