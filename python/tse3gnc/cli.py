@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -322,5 +323,21 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def entry() -> None:
+    """The `tse3gnc` console script: main(), then for `run` an exit without the interpreter's teardown.
+
+    By then `run` has written and closed its files (run.nc, the summary, the figures, whose processes it
+    has waited for) and printed its table; unloading matplotlib, xarray and h5py would add about 0.3 s to
+    a 2 s command (docs/benchmarks.md, "tse3gnc run"). Other commands (Dask clusters, progress bars)
+    exit normally. main() itself never exits, so it can be called in-process (the tests do)."""
+    argv = sys.argv[1:]
+    code = main(argv)
+    if argv[:1] == ["run"]:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    raise SystemExit(code)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    entry()

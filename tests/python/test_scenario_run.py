@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
+import xarray as xr
 
 import tse3gnc
+from tse3gnc import plots
 from tse3gnc.cli import main as cli_main
 from tse3gnc.lie import so3_exp
 from tse3gnc.results import SUMMARY_KEYS, settle_time
@@ -198,6 +202,28 @@ def test_cli_run_and_errors(tmp_path, capsys):
     p.write_text(text.replace("mass_kg = 60.0", "mass_kg = -1.0"))
     assert cli_main(["run", str(p), "--quiet"]) == 2
     assert "[spacecraft] mass_kg" in capsys.readouterr().err
+
+
+def test_console_script_run_exits_fast_with_its_files_and_output(tmp_path):
+    # The console script (cli.entry) ends `run` without the interpreter's teardown: its table is printed,
+    # its files are complete and its exit code is main()'s, for a run that succeeds and one that fails.
+    p = tmp_path / "short.toml"
+    text = (tse3gnc.scenario.scenario_dir() / "bennu_clear.toml").read_text()
+    p.write_text(text.replace("duration_s = 300.0", "duration_s = 5.0"))
+    entry = [sys.executable, "-c", "from tse3gnc.cli import entry; entry()"]
+    out = tmp_path / "o"
+    done = subprocess.run(
+        [*entry, "run", str(p), "--out", str(out), "--quiet"], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert "position within 5 % after" in done.stdout and f"wrote {out}/" in done.stdout
+    assert json.loads((out / "summary.json").read_text())["seed"] == 0
+    with xr.open_dataset(out / "run.nc") as ds:
+        assert ds.sizes["time"] > 10
+    assert all((out / f"{k}.png").stat().st_size > 1000 for k in plots.FIGURES)
+    p.write_text(text.replace("mass_kg = 60.0", "mass_kg = -1.0"))
+    bad = subprocess.run([*entry, "run", str(p), "--quiet"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "[spacecraft] mass_kg" in bad.stderr
 
 
 def test_run_argument_errors():
