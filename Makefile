@@ -45,8 +45,9 @@ browserdeps:
 	fi
 
 # The Python package, built against the venv's numpy/pybind11 (no isolation: the build dir stays valid,
-# so a rebuild is incremental). MODULE_CXX compiles the module: clang++-14 builds it with about 0.4 of the
-# CPU time GCC 12 takes (GCC spends most of it in overload resolution inside the templates' front end;
+# so a rebuild is incremental). MODULE_CXX compiles the module: clang++-14 builds it with about 0.6 of the
+# CPU time GCC 12 takes (0.37 for bindings/optical.cpp; GCC spends most of it in overload resolution in the
+# templates' front end;
 # docs/benchmarks.md, "Test-suite cost, fourth session") and gives the same results (the case-study table
 # digit for digit); `make py MODULE_CXX=g++` builds it with GCC.
 MODULE_CXX ?= clang++-14
