@@ -121,18 +121,14 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     for (size_t b = 0; b < ne_blocks; ++b) {
       const size_t o = b * B;
       auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-      const Block rix = ld(D.ex[0]) - x.x(), riy = ld(D.ex[1]) - x.y(), riz = ld(D.ex[2]) - x.z();
-      const Block rjx = ld(D.ex[3]) - x.x(), rjy = ld(D.ex[4]) - x.y(), rjz = ld(D.ex[5]) - x.z();
-      const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
-      const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
-      const Block len = ld(D.elen), s = ri + rj;
-      const Block L = ((s + len) / (s - len)).log();
+      const EdgeBlock e = edge_block(x, o);
+      const Block L = e.log();
       const Block Exx = ld(D.E[0]), Eyy = ld(D.E[1]), Ezz = ld(D.E[2]), Exy = ld(D.E[3]), Exz = ld(D.E[4]),
                   Eyz = ld(D.E[5]);
-      const Block Erx = Exx * rix + Exy * riy + Exz * riz;
-      const Block Ery = Exy * rix + Eyy * riy + Eyz * riz;
-      const Block Erz = Exz * rix + Eyz * riy + Ezz * riz;
-      u += (rix * Erx + riy * Ery + riz * Erz) * L;
+      const Block Erx = Exx * e.rix + Exy * e.riy + Exz * e.riz;
+      const Block Ery = Exy * e.rix + Eyy * e.riy + Eyz * e.riz;
+      const Block Erz = Exz * e.rix + Eyz * e.riy + Ezz * e.riz;
+      u += (e.rix * Erx + e.riy * Ery + e.riz * Erz) * L;
       ax -= Erx * L, ay -= Ery * L, az -= Erz * L;
       hxx += Exx * L, hyy += Eyy * L, hzz += Ezz * L, hxy += Exy * L, hxz += Exz * L, hyz += Eyz * L;
     }
@@ -175,15 +171,12 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     for (size_t b = 0; b < D.ex[0].size() / B; ++b) {
       const size_t o = b * B;
       auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-      const Block rix = ld(D.ex[0]) - x.x(), riy = ld(D.ex[1]) - x.y(), riz = ld(D.ex[2]) - x.z();
-      const Block rjx = ld(D.ex[3]) - x.x(), rjy = ld(D.ex[4]) - x.y(), rjz = ld(D.ex[5]) - x.z();
-      const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
-      const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
-      const Block len = ld(D.elen), s = ri + rj;
+      const EdgeBlock e = edge_block(x, o);
       const Block tEJ = ld(D.E[0]) * jxx + ld(D.E[1]) * jyy + ld(D.E[2]) * jzz + ld(D.E[3]) * jxy +
                         ld(D.E[4]) * jxz + ld(D.E[5]) * jyz;
-      const Block k = tEJ * 2 * len / ((s - len) * (s + len));
-      gx += k * (rix / ri + rjx / rj), gy += k * (riy / ri + rjy / rj), gz += k * (riz / ri + rjz / rj);
+      const Block k = tEJ * 2 * e.len / ((e.s - e.len) * (e.s + e.len));
+      gx += k * (e.rix / e.ri + e.rjx / e.rj), gy += k * (e.riy / e.ri + e.rjy / e.rj),
+          gz += k * (e.riz / e.ri + e.rjz / e.rj);
     }
     for (size_t b = 0; b < D.fx[0].size() / B; ++b) {
       const size_t o = b * B;
@@ -191,21 +184,9 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
       const Block nx = ld(D.fn[0]), ny = ld(D.fn[1]), nz = ld(D.fn[2]);
       const Block tFJ = nx * nx * J(0, 0) + ny * ny * J(1, 1) + nz * nz * J(2, 2) + nx * ny * jxy +
                         nx * nz * jxz + ny * nz * jyz;
-      Block wx = Block::Zero(), wy = wx, wz = wx;
-      for (int e = 0; e < 3; ++e) {
-        const int p = e, q = (e + 1) % 3;
-        const Block px = ld(D.fx[3 * p]) - x.x(), py = ld(D.fx[3 * p + 1]) - x.y(),
-                    pz = ld(D.fx[3 * p + 2]) - x.z();
-        const Block qx = ld(D.fx[3 * q]) - x.x(), qy = ld(D.fx[3 * q + 1]) - x.y(),
-                    qz = ld(D.fx[3 * q + 2]) - x.z();
-        const Block rp = (px * px + py * py + pz * pz).sqrt(), rq = (qx * qx + qy * qy + qz * qz).sqrt();
-        const Block prq = rp * rq;
-        // Padding faces (all corners at one point) give 0/0 here; their tFJ is 0, so mask them out.
-        const Block den = prq * (prq + px * qx + py * qy + pz * qz);
-        const Block f = (den > S(0)).select((rp + rq) / den, Block::Zero());
-        wx += f * (py * qz - pz * qy), wy += f * (pz * qx - px * qz), wz += f * (px * qy - py * qx);
-      }
-      gx -= tFJ * wx, gy -= tFJ * wy, gz -= tFJ * wz;  // the -F omega term, grad omega = w
+      Block wx, wy, wz;
+      face_corners(x, o).omega_gradient(wx, wy, wz);
+      gx -= tFJ * wx, gy -= tFJ * wy, gz -= tFJ * wz;  // the -F omega term
     }
     return G_rho_ * Vec3<S>(gx.sum(), gy.sum(), gz.sum()) - detail::point_mass_coupling_gradient(mu(), x, J);
   }
@@ -224,36 +205,26 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     for (size_t b = 0; b < D.ex[0].size() / B; ++b) {
       const size_t o = b * B;
       auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-      const Block rix = ld(D.ex[0]) - x.x(), riy = ld(D.ex[1]) - x.y(), riz = ld(D.ex[2]) - x.z();
-      const Block rjx = ld(D.ex[3]) - x.x(), rjy = ld(D.ex[4]) - x.y(), rjz = ld(D.ex[5]) - x.z();
-      const Block ri = (rix * rix + riy * riy + riz * riz).sqrt();
-      const Block rj = (rjx * rjx + rjy * rjy + rjz * rjz).sqrt();
-      const Block len = ld(D.elen), s = ri + rj;
-      const Block L = ((s + len) / (s - len)).log();
+      const EdgeBlock e = edge_block(x, o);
+      const Block L = e.log();
       const Block Exx = ld(D.E[0]), Eyy = ld(D.E[1]), Ezz = ld(D.E[2]), Exy = ld(D.E[3]), Exz = ld(D.E[4]),
                   Eyz = ld(D.E[5]);
-      const Block Erx = Exx * rix + Exy * riy + Exz * riz;
-      const Block Ery = Exy * rix + Eyy * riy + Eyz * riz;
-      const Block Erz = Exz * rix + Eyz * riy + Ezz * riz;
+      const Block Erx = Exx * e.rix + Exy * e.riy + Exz * e.riz;
+      const Block Ery = Exy * e.rix + Eyy * e.riy + Eyz * e.riz;
+      const Block Erz = Exz * e.rix + Eyz * e.riy + Ezz * e.riz;
       ax -= Erx * L, ay -= Ery * L, az -= Erz * L;
       hxx += Exx * L, hyy += Eyy * L, hzz += Ezz * L, hxy += Exy * L, hxz += Exz * L, hyz += Eyz * L;
       const Block tEJ = ld(D.E[0]) * jxx + ld(D.E[1]) * jyy + ld(D.E[2]) * jzz + ld(D.E[3]) * jxy +
                         ld(D.E[4]) * jxz + ld(D.E[5]) * jyz;
-      const Block k = tEJ * 2 * len / ((s - len) * (s + len));
-      gx += k * (rix / ri + rjx / rj), gy += k * (riy / ri + rjy / rj), gz += k * (riz / ri + rjz / rj);
+      const Block k = tEJ * 2 * e.len / ((e.s - e.len) * (e.s + e.len));
+      gx += k * (e.rix / e.ri + e.rjx / e.rj), gy += k * (e.riy / e.ri + e.rjy / e.rj),
+          gz += k * (e.riz / e.ri + e.rjz / e.rj);
     }
     for (size_t b = 0; b < D.fx[0].size() / B; ++b) {
       const size_t o = b * B;
       auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-      // The corners from x and their distances (omega_block's, and the coupling's edge pairs (a, b), (b, c),
-      // (c, a)).
-      const Block cx[3] = {ld(D.fx[0]) - x.x(), ld(D.fx[3]) - x.x(), ld(D.fx[6]) - x.x()};
-      const Block cy[3] = {ld(D.fx[1]) - x.y(), ld(D.fx[4]) - x.y(), ld(D.fx[7]) - x.y()};
-      const Block cz[3] = {ld(D.fx[2]) - x.z(), ld(D.fx[5]) - x.z(), ld(D.fx[8]) - x.z()};
-      const Block rc[3] = {(cx[0] * cx[0] + cy[0] * cy[0] + cz[0] * cz[0]).sqrt(),
-                           (cx[1] * cx[1] + cy[1] * cy[1] + cz[1] * cz[1]).sqrt(),
-                           (cx[2] * cx[2] + cy[2] * cy[2] + cz[2] * cz[2]).sqrt()};
-      const Block w = omega_from_corners(cx, cy, cz, rc);
+      const FaceCorners c = face_corners(x, o);  // omega_block's and the coupling's
+      const Block w = c.omega();
       wsum += w;
       const Block nx = ld(D.fn[0]), ny = ld(D.fn[1]), nz = ld(D.fn[2]);
       const Block d = nx * (ld(D.fx[0]) - x.x()) + ny * (ld(D.fx[1]) - x.y()) + nz * (ld(D.fx[2]) - x.z());
@@ -263,15 +234,8 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
       hxy -= nx * ny * w, hxz -= nx * nz * w, hyz -= ny * nz * w;
       const Block tFJ = nx * nx * J(0, 0) + ny * ny * J(1, 1) + nz * nz * J(2, 2) + nx * ny * jxy +
                         nx * nz * jxz + ny * nz * jyz;
-      Block wx = Block::Zero(), wy = wx, wz = wx;
-      for (int e = 0; e < 3; ++e) {
-        const int p = e, q = (e + 1) % 3;
-        const Block &px = cx[p], &py = cy[p], &pz = cz[p], &qx = cx[q], &qy = cy[q], &qz = cz[q];
-        const Block prq = rc[p] * rc[q];
-        const Block den = prq * (prq + px * qx + py * qy + pz * qz);
-        const Block f = (den > S(0)).select((rc[p] + rc[q]) / den, Block::Zero());
-        wx += f * (py * qz - pz * qy), wy += f * (pz * qx - px * qz), wz += f * (px * qy - py * qx);
-      }
+      Block wx, wy, wz;
+      c.omega_gradient(wx, wy, wz);
       gx -= tFJ * wx, gy -= tFJ * wy, gz -= tFJ * wz;
     }
     a = G_rho_ * Vec3<S>(ax.sum(), ay.sum(), az.sum());
@@ -350,18 +314,56 @@ class Polyhedron : public FieldBase<Polyhedron<S>, S> {
     d_ = std::move(data);
   }
 
-  Block omega_block(const Vec3<S>& x, size_t b) const noexcept {
+  /// One block of B edges seen from x: the vectors to the ends i, j, their lengths, the edge's length and
+  /// s = r_i + r_j (the one place evaluate, coupling_gradient and wrench_terms form them).
+  struct EdgeBlock {
+    Block rix, riy, riz, rjx, rjy, rjz, ri, rj, len, s;
+    Block log() const noexcept { return ((s + len) / (s - len)).log(); }  // L_e
+  };
+  EdgeBlock edge_block(const Vec3<S>& x, size_t o) const noexcept {
     const Data& D = *d_;
-    const size_t o = b * B;
     auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
-    const Block cx[3] = {ld(D.fx[0]) - x.x(), ld(D.fx[3]) - x.x(), ld(D.fx[6]) - x.x()};
-    const Block cy[3] = {ld(D.fx[1]) - x.y(), ld(D.fx[4]) - x.y(), ld(D.fx[7]) - x.y()};
-    const Block cz[3] = {ld(D.fx[2]) - x.z(), ld(D.fx[5]) - x.z(), ld(D.fx[8]) - x.z()};
-    const Block rc[3] = {(cx[0] * cx[0] + cy[0] * cy[0] + cz[0] * cz[0]).sqrt(),
-                         (cx[1] * cx[1] + cy[1] * cy[1] + cz[1] * cz[1]).sqrt(),
-                         (cx[2] * cx[2] + cy[2] * cy[2] + cz[2] * cz[2]).sqrt()};
-    return omega_from_corners(cx, cy, cz, rc);
+    EdgeBlock e;
+    e.rix = ld(D.ex[0]) - x.x(), e.riy = ld(D.ex[1]) - x.y(), e.riz = ld(D.ex[2]) - x.z();
+    e.rjx = ld(D.ex[3]) - x.x(), e.rjy = ld(D.ex[4]) - x.y(), e.rjz = ld(D.ex[5]) - x.z();
+    e.ri = (e.rix * e.rix + e.riy * e.riy + e.riz * e.riz).sqrt();
+    e.rj = (e.rjx * e.rjx + e.rjy * e.rjy + e.rjz * e.rjz).sqrt();
+    e.len = ld(D.elen), e.s = e.ri + e.rj;
+    return e;
   }
+
+  /// One block of B faces seen from x: the corners a, b, c (index 0, 1, 2) relative to x and their
+  /// distances (the one place the solid angle and the coupling's omega gradient form them).
+  struct FaceCorners {
+    Block cx[3], cy[3], cz[3], rc[3];
+    Block omega() const noexcept { return omega_from_corners(cx, cy, cz, rc); }
+    /// grad omega_f = sum over the edges (p, q) of (r_p x r_q)(r_p + r_q) / (r_p r_q (r_p r_q + r_p.r_q)).
+    void omega_gradient(Block& wx, Block& wy, Block& wz) const noexcept {
+      wx = Block::Zero(), wy = wx, wz = wx;
+      for (int e = 0; e < 3; ++e) {
+        const int p = e, q = (e + 1) % 3;
+        const Block &px = cx[p], &py = cy[p], &pz = cz[p], &qx = cx[q], &qy = cy[q], &qz = cz[q];
+        const Block prq = rc[p] * rc[q];
+        // Padding faces (all corners at one point) give 0/0 here; their F_f is 0, so mask them out.
+        const Block den = prq * (prq + px * qx + py * qy + pz * qz);
+        const Block f = (den > S(0)).select((rc[p] + rc[q]) / den, Block::Zero());
+        wx += f * (py * qz - pz * qy), wy += f * (pz * qx - px * qz), wz += f * (px * qy - py * qx);
+      }
+    }
+  };
+  FaceCorners face_corners(const Vec3<S>& x, size_t o) const noexcept {
+    const Data& D = *d_;
+    auto ld = [&](const std::vector<S>& v) { return Eigen::Map<const Block>(v.data() + o); };
+    FaceCorners c;
+    for (int k = 0; k < 3; ++k) {
+      c.cx[k] = ld(D.fx[3 * k]) - x.x(), c.cy[k] = ld(D.fx[3 * k + 1]) - x.y(),
+      c.cz[k] = ld(D.fx[3 * k + 2]) - x.z();
+      c.rc[k] = (c.cx[k] * c.cx[k] + c.cy[k] * c.cy[k] + c.cz[k] * c.cz[k]).sqrt();
+    }
+    return c;
+  }
+
+  Block omega_block(const Vec3<S>& x, size_t b) const noexcept { return face_corners(x, b * B).omega(); }
 
   /// The solid angles of a block of faces from their corners a, b, c (index 0, 1, 2) relative to the field
   /// point and the corners' distances (van Oosterom & Strackee, header).
